@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(keyray VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KEYRAY_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(KEYRAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(glm CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+# --- The spline module: its own library, GLM and the standard library only ---
+add_library(keyray_anim STATIC
+  src/anim/channel.cpp
+  src/anim/quaternion_channel.cpp
+  src/anim/interpolation.cpp
+)
+target_include_directories(keyray_anim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(keyray_anim PUBLIC glm::glm)
+
+# --- Everything but main ---
+add_library(keyray STATIC
+  src/cli/app.cpp
+  src/cli/spline_demo.cpp
+)
+target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11)
+target_compile_definitions(keyray PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
+
+# --- The thin executable, at build/keyray ---
+add_executable(keyray_cli src/main.cpp)
+set_target_properties(keyray_cli PROPERTIES OUTPUT_NAME keyray RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(keyray_cli PRIVATE keyray)
+
+if(KEYRAY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  include(GoogleTest)
+  add_executable(test_anim
+    tests/anim/test_channel.cpp
+    tests/anim/test_channel_properties.cpp
+    tests/anim/test_quaternion_channel.cpp
+  )
+  target_link_libraries(test_anim PRIVATE keyray_anim GTest::gtest_main)
+  gtest_discover_tests(test_anim DISCOVERY_TIMEOUT 60)
+
+  add_executable(test_cli tests/cli/test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)
+  gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+endif()
+
+if(KEYRAY_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  add_executable(bench_spline bench/bench_spline.cpp)
+  target_link_libraries(bench_spline PRIVATE keyray_anim benchmark::benchmark)
+endif()

@@ -1,0 +1,24 @@
+#pragma once
+/// \file
+/// The command-line front end. main() only forwards to run(); tests call run() directly.
+
+#include <iosfwd>
+
+namespace keyray::cli {
+
+/// Process exit codes (sysexits.h values), documented in the README.
+enum ExitCode : int {
+    kExitOk = 0,
+    kExitFailure = 1,         ///< a comparison failed (keyray compare)
+    kExitUsage = 64,          ///< bad command line
+    kExitDataError = 65,      ///< invalid scene or input data
+    kExitNoInput = 66,        ///< an input file is missing or unreadable
+    kExitSoftware = 70,       ///< internal error
+    kExitCannotCreate = 73,   ///< an output file cannot be created
+    kExitIoError = 74,        ///< reading or writing failed part-way
+};
+
+/// Runs the keyray command line. Normal output goes to \p out, diagnostics to \p err.
+int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+}  // namespace keyray::cli

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages keyray needs to build, test and render, when any is missing.
+# Does nothing (and needs no network or root) when everything is present.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libembree-dev libtbb-dev
+  libopenimageio-dev openimageio-tools
+  libglm-dev libyaml-cpp-dev libcli11-dev
+  libtinyobjloader-dev libtinygltf-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  fonts-dejavu-core ffmpeg
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "install-deps: installing ${missing[*]}"
+sudo=()
+[ "$(id -u)" -eq 0 ] || sudo=(sudo)
+"${sudo[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

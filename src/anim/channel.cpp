@@ -1,0 +1,339 @@
+#include <keyray/anim/basis.hpp>
+#include <keyray/anim/channel.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace keyray::anim {
+namespace {
+
+// --- Component access, so that per-component algorithms (monotone) work for double and glm vectors ---
+template <typename T>
+struct Components;
+
+template <>
+struct Components<double> {
+    static constexpr int count = 1;
+    static double& at(double& v, int) { return v; }
+    static double at(const double& v, int) { return v; }
+};
+
+template <int N>
+struct Components<glm::vec<N, double, glm::defaultp>> {
+    using V = glm::vec<N, double, glm::defaultp>;
+    static constexpr int count = N;
+    static double& at(V& v, int i) { return v[i]; }
+    static double at(const V& v, int i) { return v[i]; }
+};
+
+template <typename T>
+bool isFinite(const T& v) {
+    for (int i = 0; i < Components<T>::count; ++i)
+        if (!std::isfinite(Components<T>::at(v, i))) return false;
+    return true;
+}
+
+template <typename T>
+bool isZero(const T& v) {
+    for (int i = 0; i < Components<T>::count; ++i)
+        if (Components<T>::at(v, i) != 0.0) return false;
+    return true;
+}
+
+template <typename T>
+bool equal(const T& a, const T& b) {
+    for (int i = 0; i < Components<T>::count; ++i)
+        if (Components<T>::at(a, i) != Components<T>::at(b, i)) return false;
+    return true;
+}
+
+std::string keyMessage(std::size_t index, const std::string& what) {
+    std::ostringstream out;
+    out << "key " << index << ": " << what;
+    return out.str();
+}
+
+/// Solves the natural cubic spline's second derivatives M over keys [a, b] (times strictly
+/// increasing), with M[a] = M[b] = 0, by the Thomas algorithm on the non-uniform tridiagonal system
+///   h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = 6 (d[i] - d[i-1]).
+template <typename T>
+std::vector<T> naturalSecondDerivatives(const std::vector<Key<T>>& keys, std::size_t a, std::size_t b,
+                                        const std::vector<T>& secants) {
+    const std::size_t n = b - a + 1;
+    std::vector<T> m(n, T{});
+    if (n < 3) return m;
+    std::vector<double> diag(n), upper(n);
+    std::vector<T> rhs(n);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+        const double hPrev = keys[a + i].time - keys[a + i - 1].time;
+        const double h = keys[a + i + 1].time - keys[a + i].time;
+        diag[i] = 2.0 * (hPrev + h);
+        upper[i] = h;
+        rhs[i] = 6.0 * (secants[a + i] - secants[a + i - 1]);
+        if (i > 1) {  // eliminate the sub-diagonal entry hPrev
+            const double factor = hPrev / diag[i - 1];
+            diag[i] -= factor * upper[i - 1];
+            rhs[i] -= factor * rhs[i - 1];
+        }
+    }
+    for (std::size_t i = n - 2; i >= 1; --i) {
+        m[i] = (rhs[i] - upper[i] * m[i + 1]) / diag[i];
+        if (i == 1) break;
+    }
+    return m;
+}
+
+}  // namespace
+
+template <typename T>
+Channel<T>::Channel(T constant) {
+    Key<T> key;
+    key.value = constant;
+    keys_.push_back(key);
+    build();
+}
+
+template <typename T>
+Channel<T>::Channel(std::vector<Key<T>> keys, ChannelOptions options)
+    : keys_(std::move(keys)), options_(options) {
+    build();
+}
+
+template <typename T>
+void Channel<T>::build() {
+    // Validate the keys
+    if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
+    for (std::size_t i = 0; i < keys_.size(); ++i) {
+        const Key<T>& key = keys_[i];
+        if (!std::isfinite(key.time)) throw ChannelError(keyMessage(i, "time is not finite"), long(i));
+        if (!isFinite(key.value)) throw ChannelError(keyMessage(i, "value is not finite"), long(i));
+        for (const auto* extra : {&key.inTangent, &key.outTangent, &key.handleIn, &key.handleOut})
+            if (*extra && !isFinite(**extra))
+                throw ChannelError(keyMessage(i, "tangent or handle is not finite"), long(i));
+        if (i == 0) continue;
+        if (key.time < keys_[i - 1].time) {
+            std::ostringstream out;
+            out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
+            throw ChannelError(keyMessage(i, out.str()), long(i));
+        }
+        if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time) {
+            std::ostringstream out;
+            out << "three keys at time " << key.time << " (two make a jump, three are ambiguous)";
+            throw ChannelError(keyMessage(i, out.str()), long(i));
+        }
+    }
+
+    const std::size_t count = keys_.size();
+    std::vector<T> secants(count, T{});
+    for (std::size_t k = 0; k + 1 < count; ++k) {
+        const double h = keys_[k + 1].time - keys_[k].time;
+        if (h > 0) secants[k] = (keys_[k + 1].value - keys_[k].value) / h;
+    }
+
+    // Build each run of strictly increasing times; jumps (equal times) separate runs
+    std::size_t a = 0;
+    while (a < count) {
+        std::size_t b = a;
+        while (b + 1 < count && keys_[b + 1].time > keys_[b].time) ++b;
+        if (b > a) {
+            // Tangent estimates at every key of the run, one-sided at its ends
+            std::vector<T> catmull(count), finite(count), monotone(count);
+            for (std::size_t k = a; k <= b; ++k) {
+                if (k == a) {
+                    catmull[k] = finite[k] = secants[a];
+                } else if (k == b) {
+                    catmull[k] = finite[k] = secants[b - 1];
+                } else {
+                    catmull[k] = (keys_[k + 1].value - keys_[k - 1].value) / (keys_[k + 1].time - keys_[k - 1].time);
+                    finite[k] = 0.5 * (secants[k - 1] + secants[k]);
+                }
+                // Fritsch-Carlson, step 1: no slope at a local extremum or flat neighbour
+                monotone[k] = finite[k];
+                if (k != a && k != b) {
+                    for (int c = 0; c < Components<T>::count; ++c) {
+                        const double left = Components<T>::at(secants[k - 1], c);
+                        const double right = Components<T>::at(secants[k], c);
+                        if (left * right <= 0) Components<T>::at(monotone[k], c) = 0;
+                    }
+                }
+            }
+            // Fritsch-Carlson, step 2: bring (alpha, beta) inside the circle of radius 3, per segment
+            for (std::size_t k = a; k < b; ++k) {
+                for (int c = 0; c < Components<T>::count; ++c) {
+                    const double d = Components<T>::at(secants[k], c);
+                    double& m0 = Components<T>::at(monotone[k], c);
+                    double& m1 = Components<T>::at(monotone[k + 1], c);
+                    if (d == 0) {
+                        m0 = m1 = 0;
+                        continue;
+                    }
+                    const double alpha = m0 / d, beta = m1 / d;
+                    const double radius2 = alpha * alpha + beta * beta;
+                    if (radius2 > 9) {
+                        const double tau = 3.0 / std::sqrt(radius2);
+                        m0 = tau * alpha * d;
+                        m1 = tau * beta * d;
+                    }
+                }
+            }
+            bool needsNatural = false;
+            for (std::size_t k = a; k < b; ++k)
+                needsNatural |= keys_[k].interpolation.value_or(options_.interpolation) == Interpolation::Natural;
+            const std::vector<T> curvature =
+                needsNatural ? naturalSecondDerivatives(keys_, a, b, secants) : std::vector<T>();
+
+            for (std::size_t k = a; k < b; ++k) {
+                const T& p0 = keys_[k].value;
+                const T& p1 = keys_[k + 1].value;
+                const double h = keys_[k + 1].time - keys_[k].time;
+                Cubic cubic{p0, T{}, T{}, T{}, 1.0 / h};
+                auto fromBasis = [&](const CubicBasis& basis, const T& q0, const T& q1, const T& q2, const T& q3) {
+                    const std::array<T, 4> c = combineBasis(basis, q0, q1, q2, q3);
+                    cubic.c0 = c[0];
+                    cubic.c1 = c[1];
+                    cubic.c2 = c[2];
+                    cubic.c3 = c[3];
+                };
+                auto hermite = [&](const T& m0, const T& m1) { fromBasis(kHermiteBasis, p0, p1, m0 * h, m1 * h); };
+                switch (keys_[k].interpolation.value_or(options_.interpolation)) {
+                    case Interpolation::Step:
+                        break;
+                    case Interpolation::Linear:
+                        cubic.c1 = p1 - p0;
+                        break;
+                    case Interpolation::Ease:
+                        cubic.c2 = 3.0 * (p1 - p0);
+                        cubic.c3 = -2.0 * (p1 - p0);
+                        break;
+                    case Interpolation::Natural: {
+                        const T& m0 = curvature[k - a];
+                        const T& m1 = curvature[k - a + 1];
+                        cubic.c1 = (p1 - p0) - h * h * (2.0 * m0 + m1) / 6.0;
+                        cubic.c2 = 0.5 * h * h * m0;
+                        cubic.c3 = h * h * (m1 - m0) / 6.0;
+                        break;
+                    }
+                    case Interpolation::Hermite:
+                        hermite(keys_[k].outTangent.value_or(catmull[k]), keys_[k + 1].inTangent.value_or(catmull[k + 1]));
+                        break;
+                    case Interpolation::FiniteDifference:
+                        hermite(finite[k], finite[k + 1]);
+                        break;
+                    case Interpolation::CatmullRom:
+                        hermite(catmull[k], catmull[k + 1]);
+                        break;
+                    case Interpolation::Monotone:
+                        hermite(monotone[k], monotone[k + 1]);
+                        break;
+                    case Interpolation::BSpline: {
+                        // Uniform cubic B-spline over p[k-1] .. p[k+2] with phantom end points
+                        const T q0 = k == a ? 2.0 * p0 - p1 : keys_[k - 1].value;
+                        const T q3 = k + 1 == b ? 2.0 * p1 - p0 : keys_[k + 2].value;
+                        fromBasis(kBSplineBasis, q0, p0, p1, q3);
+                        break;
+                    }
+                    case Interpolation::Bezier: {
+                        const T h1 = keys_[k].handleOut.value_or(p0 + catmull[k] * (h / 3.0));
+                        const T h2 = keys_[k + 1].handleIn.value_or(p1 - catmull[k + 1] * (h / 3.0));
+                        fromBasis(kBezierBasis, p0, h1, h2, p1);
+                        break;
+                    }
+                }
+                starts_.push_back(keys_[k].time);
+                cubics_.push_back(cubic);
+            }
+        }
+        a = b + 1;
+    }
+
+    // Time index over the segments. bucketOf is monotone in t, so for t in bucket b every segment
+    // starting in an earlier bucket starts at or before t, and every one starting in a later bucket
+    // starts after it: the segment holding t is within [bucketStart_[b] - 1, bucketStart_[b + 1] - 1].
+    if (!starts_.empty()) {
+        const std::size_t buckets = starts_.size();
+        bucketScale_ = double(buckets) / (lastTime() - firstTime());
+        bucketStart_.assign(buckets + 1, 0);
+        for (double start : starts_) ++bucketStart_[bucketOf(start) + 1];
+        for (std::size_t b = 1; b <= buckets; ++b) bucketStart_[b] += bucketStart_[b - 1];
+    }
+
+    // End values and slopes, used by hold and linear extrapolation
+    start_ = {keys_.front().value, T{}};
+    end_ = {keys_.back().value, T{}};
+    if (count >= 2 && keys_[1].time > keys_[0].time) start_.derivative = cubics_.front().c1 * cubics_.front().invDuration;
+    if (count >= 2 && keys_[count - 1].time > keys_[count - 2].time) {
+        const Cubic& c = cubics_.back();
+        end_.derivative = (c.c1 + 2.0 * c.c2 + 3.0 * c.c3) * c.invDuration;
+    }
+
+    animated_ = false;
+    for (const Key<T>& key : keys_) animated_ |= !equal(key.value, keys_.front().value);
+    for (const Cubic& c : cubics_) animated_ |= !isZero(c.c1) || !isZero(c.c2) || !isZero(c.c3);
+}
+
+template <typename T>
+std::size_t Channel<T>::bucketOf(double t) const {
+    return std::min(starts_.size() - 1, static_cast<std::size_t>((t - firstTime()) * bucketScale_));
+}
+
+template <typename T>
+std::size_t Channel<T>::findSegment(double t) const {
+    // Binary search for the last segment starting at or before t, over the candidates of t's bucket
+    const std::size_t bucket = bucketOf(t);
+    const std::size_t lo = std::max(bucketStart_[bucket], 1u) - 1;
+    const double* base = starts_.data() + lo;
+    std::size_t n = bucketStart_[bucket + 1] - lo;
+    while (n > 1) {
+        const std::size_t half = n / 2;
+        base = base[half] <= t ? base + half : base;
+        n -= half;
+    }
+    return std::size_t(base - starts_.data());
+}
+
+template <typename T>
+Sample<T> Channel<T>::sampleInside(double t) const {
+    // t in [first, last]
+    if (t >= lastTime()) return end_;
+    const std::size_t segment = findSegment(t);
+    const Cubic& c = cubics_[segment];
+    const double u = (t - starts_[segment]) * c.invDuration;
+    return {c.c0 + u * (c.c1 + u * (c.c2 + u * c.c3)), (c.c1 + u * (2.0 * c.c2 + 3.0 * u * c.c3)) * c.invDuration};
+}
+
+template <typename T>
+Sample<T> Channel<T>::sampleExtrapolated(double t, Extrapolation mode, bool before) const {
+    const Sample<T>& end = before ? start_ : end_;
+    const double period = lastTime() - firstTime();
+    if (period <= 0 || mode == Extrapolation::Hold) return {end.value, T{}};
+    if (mode == Extrapolation::Linear) return {end.value + end.derivative * (t - (before ? firstTime() : lastTime())), end.derivative};
+    const MappedTime mapped = mapPeriodic(t, firstTime(), lastTime(), mode);
+    Sample<T> s = sampleInside(mapped.time);
+    s.derivative = s.derivative * mapped.direction;
+    if (mode == Extrapolation::CycleOffset) s.value = s.value + mapped.cycles * (end_.value - start_.value);
+    return s;
+}
+
+template <typename T>
+T Channel<T>::value(double t) const {
+    return sample(t).value;
+}
+
+template <typename T>
+Sample<T> Channel<T>::sample(double t) const {
+    if (starts_.empty()) {  // every key at one time: a constant, or a single jump
+        if (t < firstTime()) return {keys_.front().value, T{}};
+        return {keys_.back().value, T{}};
+    }
+    if (t < firstTime()) return sampleExtrapolated(t, options_.before, true);
+    if (t > lastTime()) return sampleExtrapolated(t, options_.after, false);
+    return sampleInside(t);
+}
+
+template class Channel<double>;
+template class Channel<glm::dvec2>;
+template class Channel<glm::dvec3>;
+template class Channel<glm::dvec4>;
+
+}  // namespace keyray::anim

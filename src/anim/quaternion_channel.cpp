@@ -1,0 +1,103 @@
+#include <keyray/anim/channel.hpp>
+#include <keyray/anim/quaternion_channel.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace keyray::anim {
+namespace {
+
+void checkSupported(Interpolation interpolation, long keyIndex) {
+    if (interpolation == Interpolation::Step || interpolation == Interpolation::Linear ||
+        interpolation == Interpolation::Ease)
+        return;
+    throw ChannelError("orientation channels support step, linear and ease interpolation, not " +
+                           std::string(toString(interpolation)),
+                       keyIndex);
+}
+
+}  // namespace
+
+QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant, std::nullopt}}, {}) {}
+
+QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
+    : keys_(std::move(keys)), options_(options) {
+    if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
+    checkSupported(options_.interpolation, -1);
+    for (Extrapolation mode : {options_.before, options_.after})
+        if (mode == Extrapolation::Linear || mode == Extrapolation::CycleOffset)
+            throw ChannelError("orientation channels support hold, cycle and pingpong extrapolation, not " +
+                                   std::string(toString(mode)),
+                               -1);
+    for (std::size_t i = 0; i < keys_.size(); ++i) {
+        QuatKey& key = keys_[i];
+        const long index = long(i);
+        if (!std::isfinite(key.time)) throw ChannelError("key " + std::to_string(i) + ": time is not finite", index);
+        const double norm = glm::length(key.value);
+        if (!std::isfinite(norm) || norm < 1e-12)
+            throw ChannelError("key " + std::to_string(i) + ": quaternion is zero or not finite", index);
+        key.value = key.value / norm;
+        if (key.interpolation) checkSupported(*key.interpolation, index);
+        if (i == 0) continue;
+        if (key.time < keys_[i - 1].time) {
+            std::ostringstream out;
+            out << "key " << i << ": time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
+            throw ChannelError(out.str(), index);
+        }
+        if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time)
+            throw ChannelError("key " + std::to_string(i) + ": three keys at one time", index);
+        // Shortest path: q and -q are the same rotation; keep neighbours in one hemisphere
+        if (glm::dot(key.value, keys_[i - 1].value) < 0) key.value = -key.value;
+        animated_ |= std::fabs(std::fabs(glm::dot(key.value, keys_[0].value)) - 1.0) > 1e-15;
+    }
+}
+
+QuatSample QuatChannel::sampleInside(double t) const {
+    // upper_bound: the first key after t; the segment is [i, i + 1]
+    const auto after = std::upper_bound(keys_.begin(), keys_.end(), t,
+                                        [](double time, const QuatKey& key) { return time < key.time; });
+    if (after == keys_.end()) return {keys_.back().value, {0, 0, 0, 0}};
+    if (after == keys_.begin()) return {keys_.front().value, {0, 0, 0, 0}};
+    const QuatKey& k0 = *(after - 1);
+    const QuatKey& k1 = *after;
+    const double h = k1.time - k0.time;
+    double u = (t - k0.time) / h;
+    double du = 1.0 / h;  // du/dt
+    switch (k0.interpolation.value_or(options_.interpolation)) {
+        case Interpolation::Step:
+            return {k0.value, {0, 0, 0, 0}};
+        case Interpolation::Ease:
+            du *= 6.0 * u * (1.0 - u);
+            u = u * u * (3.0 - 2.0 * u);
+            break;
+        default:
+            break;
+    }
+    // q(u) = q0 (q0^-1 q1)^u; dq/du = q(u) log(q0^-1 q1)
+    const glm::dquat delta = glm::conjugate(k0.value) * k1.value;
+    const glm::dvec3 axisSin(delta.x, delta.y, delta.z);
+    const double sinHalf = glm::length(axisSin);
+    const double halfAngle = std::atan2(sinHalf, delta.w);
+    if (sinHalf < 1e-12) return {k0.value, {0, 0, 0, 0}};
+    const glm::dvec3 axis = axisSin / sinHalf;
+    const double a = halfAngle * u;
+    const glm::dquat power(std::cos(a), axis * std::sin(a));
+    const glm::dquat q = k0.value * power;
+    const glm::dquat logDelta(0.0, axis * halfAngle);
+    return {q, (q * logDelta) * du};
+}
+
+QuatSample QuatChannel::sample(double t) const {
+    const double first = keys_.front().time, last = keys_.back().time;
+    const bool outside = t < first || t > last;
+    if (!outside || last <= first) return sampleInside(t);
+    const Extrapolation mode = t < first ? options_.before : options_.after;
+    if (mode == Extrapolation::Hold) return sampleInside(t);
+    const MappedTime mapped = mapPeriodic(t, first, last, mode);
+    QuatSample s = sampleInside(mapped.time);
+    s.derivative = s.derivative * mapped.direction;
+    return s;
+}
+
+}  // namespace keyray::anim

@@ -1,0 +1,23 @@
+#pragma once
+// Registration of the subcommands; each command file adds one subcommand to the app.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <iosfwd>
+
+namespace keyray::cli {
+
+/// What a subcommand does when it is chosen; returns the exit code.
+using Action = std::function<int(std::ostream& out, std::ostream& err)>;
+
+/// A registered subcommand and what it does when chosen.
+struct Command {
+    CLI::App* app;
+    Action action;
+};
+
+/// Adds `keyray spline-demo`.
+Command addSplineDemo(CLI::App& app);
+
+}  // namespace keyray::cli
