@@ -16,6 +16,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+# Debian's OpenImageIO CMake target names OpenCV's include folder; the pkg-config target does not
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # --- The spline module: its own library, GLM and the standard library only ---
 add_library(keyray_anim STATIC
@@ -28,11 +32,19 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 
 # --- Everything but main ---
 add_library(keyray STATIC
+  src/core/text.cpp
+  src/scene/yaml_document.cpp
+  src/scene/loader.cpp
+  src/scene/snapshot.cpp
+  src/scene/channels.cpp
+  src/io/image_file.cpp
+  src/io/plot.cpp
   src/cli/app.cpp
   src/cli/spline_demo.cpp
+  src/cli/scene_commands.cpp
 )
 target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11)
+target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO)
 target_compile_definitions(keyray PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
 
 # --- The thin executable, at build/keyray ---
@@ -52,8 +64,18 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_anim PRIVATE keyray_anim GTest::gtest_main)
   gtest_discover_tests(test_anim DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp)
+  add_executable(test_scene
+    tests/scene/test_loader.cpp
+    tests/scene/test_loader_errors.cpp
+    tests/scene/test_snapshot.cpp
+  )
+  target_link_libraries(test_scene PRIVATE keyray GTest::gtest_main)
+  target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
+
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)
+  target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 endif()
 

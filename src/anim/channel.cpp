@@ -48,12 +48,6 @@ bool equal(const T& a, const T& b) {
     return true;
 }
 
-std::string keyMessage(std::size_t index, const std::string& what) {
-    std::ostringstream out;
-    out << "key " << index << ": " << what;
-    return out.str();
-}
-
 /// Solves the natural cubic spline's second derivatives M over keys [a, b] (times strictly
 /// increasing), with M[a] = M[b] = 0, by the Thomas algorithm on the non-uniform tridiagonal system
 ///   h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = 6 (d[i] - d[i-1]).
@@ -106,21 +100,21 @@ void Channel<T>::build() {
     if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
     for (std::size_t i = 0; i < keys_.size(); ++i) {
         const Key<T>& key = keys_[i];
-        if (!std::isfinite(key.time)) throw ChannelError(keyMessage(i, "time is not finite"), long(i));
-        if (!isFinite(key.value)) throw ChannelError(keyMessage(i, "value is not finite"), long(i));
+        if (!std::isfinite(key.time)) throw ChannelError("time is not finite", long(i));
+        if (!isFinite(key.value)) throw ChannelError("value is not finite", long(i));
         for (const auto* extra : {&key.inTangent, &key.outTangent, &key.handleIn, &key.handleOut})
             if (*extra && !isFinite(**extra))
-                throw ChannelError(keyMessage(i, "tangent or handle is not finite"), long(i));
+                throw ChannelError("tangent or handle is not finite", long(i));
         if (i == 0) continue;
         if (key.time < keys_[i - 1].time) {
             std::ostringstream out;
             out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
-            throw ChannelError(keyMessage(i, out.str()), long(i));
+            throw ChannelError(out.str(), long(i));
         }
         if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time) {
             std::ostringstream out;
             out << "three keys at time " << key.time << " (two make a jump, three are ambiguous)";
-            throw ChannelError(keyMessage(i, out.str()), long(i));
+            throw ChannelError(out.str(), long(i));
         }
     }
 

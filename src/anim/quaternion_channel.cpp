@@ -33,20 +33,20 @@ QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
     for (std::size_t i = 0; i < keys_.size(); ++i) {
         QuatKey& key = keys_[i];
         const long index = long(i);
-        if (!std::isfinite(key.time)) throw ChannelError("key " + std::to_string(i) + ": time is not finite", index);
+        if (!std::isfinite(key.time)) throw ChannelError("time is not finite", index);
         const double norm = glm::length(key.value);
         if (!std::isfinite(norm) || norm < 1e-12)
-            throw ChannelError("key " + std::to_string(i) + ": quaternion is zero or not finite", index);
+            throw ChannelError("quaternion is zero or not finite", index);
         key.value = key.value / norm;
         if (key.interpolation) checkSupported(*key.interpolation, index);
         if (i == 0) continue;
         if (key.time < keys_[i - 1].time) {
             std::ostringstream out;
-            out << "key " << i << ": time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
+            out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
             throw ChannelError(out.str(), index);
         }
         if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time)
-            throw ChannelError("key " + std::to_string(i) + ": three keys at one time", index);
+            throw ChannelError("three keys at one time", index);
         // Shortest path: q and -q are the same rotation; keep neighbours in one hemisphere
         if (glm::dot(key.value, keys_[i - 1].value) < 0) key.value = -key.value;
         animated_ |= std::fabs(std::fabs(glm::dot(key.value, keys_[0].value)) - 1.0) > 1e-15;

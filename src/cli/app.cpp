@@ -2,11 +2,28 @@
 
 #include "commands.hpp"
 
+#include <keyray/core/error.hpp>
+
 #include <exception>
 #include <ostream>
 #include <vector>
 
 namespace keyray::cli {
+namespace {
+
+int exitCode(ErrorKind kind) {
+    switch (kind) {
+        case ErrorKind::Usage: return kExitUsage;
+        case ErrorKind::Data: return kExitDataError;
+        case ErrorKind::MissingInput: return kExitNoInput;
+        case ErrorKind::CannotCreate: return kExitCannotCreate;
+        case ErrorKind::Io: return kExitIoError;
+        case ErrorKind::Internal: return kExitSoftware;
+    }
+    return kExitSoftware;
+}
+
+}  // namespace
 
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
     CLI::App app{"keyray: an offline renderer for key-framed animation"};
@@ -15,6 +32,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     app.require_subcommand(1);
 
     const std::vector<Command> commands{
+        addValidate(app),
+        addEval(app),
+        addPlot(app),
         addSplineDemo(app),
     };
 
@@ -52,6 +72,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         if (!command.app->parsed()) continue;
         try {
             return command.action(out, err);
+        } catch (const Error& e) {
+            err << e.what() << '\n';
+            return exitCode(e.kind());
         } catch (const std::exception& e) {
             err << "keyray: internal error: " << e.what() << '\n';
             return kExitSoftware;

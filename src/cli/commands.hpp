@@ -19,5 +19,11 @@ struct Command {
 
 /// Adds `keyray spline-demo`.
 Command addSplineDemo(CLI::App& app);
+/// Adds `keyray validate`.
+Command addValidate(CLI::App& app);
+/// Adds `keyray eval`.
+Command addEval(CLI::App& app);
+/// Adds `keyray plot`.
+Command addPlot(CLI::App& app);
 
 }  // namespace keyray::cli

@@ -1,29 +1,14 @@
 // The command line: help, version, usage errors, and the spline demo.
 
-#include <keyray/cli/app.hpp>
+#include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
-
-#include <sstream>
-#include <string>
-#include <vector>
 
 namespace keyray::cli {
 namespace {
 
-struct Result {
-    int code;
-    std::string out, err;
-};
-
-Result runCli(std::vector<std::string> args) {
-    args.insert(args.begin(), "keyray");
-    std::vector<const char*> argv;
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream out, err;
-    const int code = run(int(argv.size()), argv.data(), out, err);
-    return {code, out.str(), err.str()};
-}
+using testing::Result;
+using testing::runCli;
 
 TEST(Cli, VersionAndHelp) {
     const Result version = runCli({"--version"});
@@ -38,7 +23,7 @@ TEST(Cli, UsageErrorsExit64) {
     EXPECT_EQ(runCli({}).code, kExitUsage);
     const Result unknown = runCli({"frobnicate"});
     EXPECT_EQ(unknown.code, kExitUsage);
-    EXPECT_NE(unknown.err.find("frobnicate"), std::string::npos);
+    EXPECT_EQ(unknown.err, "keyray: unknown command 'frobnicate'\nRun 'keyray --help' for usage.\n");
     EXPECT_EQ(runCli({"spline-demo", "--step", "-1"}).code, kExitUsage);
 }
 

@@ -46,14 +46,19 @@ struct Sample {
     T derivative{};
 };
 
-/// A channel could not be built from its keys. keyIndex names the offending key, or -1.
+/// A channel could not be built from its keys. keyIndex names the offending key, or -1; what() is
+/// "key N: <detail>" when a key is named, else the detail alone.
 class ChannelError : public std::invalid_argument {
 public:
-    ChannelError(const std::string& message, long keyIndex)
-        : std::invalid_argument(message), keyIndex_(keyIndex) {}
+    ChannelError(const std::string& detail, long keyIndex)
+        : std::invalid_argument(keyIndex >= 0 ? "key " + std::to_string(keyIndex) + ": " + detail : detail),
+          detail_(detail), keyIndex_(keyIndex) {}
     long keyIndex() const { return keyIndex_; }
+    /// The message without the key prefix.
+    const std::string& detail() const { return detail_; }
 
 private:
+    std::string detail_;
     long keyIndex_;
 };
 

@@ -1,0 +1,22 @@
+#pragma once
+/// \file
+/// Small text helpers shared by the loader and the command line.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace keyray {
+
+/// Levenshtein distance between two strings.
+std::size_t editDistance(std::string_view a, std::string_view b);
+
+/// The candidate closest to \p word when it is close enough to be a likely typo (at most 2 edits, and
+/// fewer than half the word's length), else nullopt.
+std::optional<std::string> closest(std::string_view word, const std::vector<std::string_view>& candidates);
+
+/// The shortest decimal text that reads back as exactly \p value.
+std::string formatNumber(double value);
+
+}  // namespace keyray

@@ -1,0 +1,141 @@
+#pragma once
+/// \file
+/// The scene description: plain structs whose animated values are spline channels. Built by the YAML
+/// loader or in code; knows nothing of Embree. Times are seconds from the first frame.
+
+#include <keyray/anim/channel.hpp>
+#include <keyray/anim/quaternion_channel.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace keyray::scene {
+
+using anim::ColorChannel;
+using anim::QuatChannel;
+using anim::ScalarChannel;
+using anim::Vec3Channel;
+
+enum class PixelFilter { Box, Gaussian };
+
+/// The `render:` section.
+struct RenderSettings {
+    int width = 640;
+    int height = 360;
+    int firstFrame = 1;
+    int lastFrame = 1;
+    double fps = 24;
+    int spp = 16;
+    int maxBounces = 4;
+    std::uint64_t seed = 0;
+    /// The animation is cyclic: frame lastFrame + 1 would equal frame firstFrame.
+    bool loop = false;
+    /// Output path pattern, resolved against the scene file's folder; a '#' run is the frame number.
+    std::string output;
+    PixelFilter filter = PixelFilter::Gaussian;
+    /// Exposure in stops, applied before the PNG tone curve.
+    double exposure = 0;
+
+    /// Seconds from the first frame to \p frame (fractional frames allowed).
+    double timeOfFrame(double frame) const { return (frame - firstFrame) / fps; }
+    /// Frame number at \p time seconds.
+    double frameOfTime(double time) const { return firstFrame + time * fps; }
+};
+
+/// The `camera:` section: a pinhole camera looking from a position at a point or an object.
+struct CameraDesc {
+    Vec3Channel position{glm::dvec3(0, 1, -5)};
+    Vec3Channel lookAt{glm::dvec3(0, 0, 0)};
+    int lookAtObject = -1;  ///< index into SceneDesc::objects, or -1 to use lookAt
+    Vec3Channel up{glm::dvec3(0, 1, 0)};
+    ScalarChannel fov{40.0};  ///< vertical field of view, degrees
+};
+
+enum class ShapeType { Sphere, Box, Plane, Quad, Disk, Cylinder, Mesh, BezierPatches };
+
+/// A shape in its own object space. Shapes are not animated; objects move, turn and scale them.
+struct ShapeDesc {
+    ShapeType type = ShapeType::Sphere;
+    double radius = 0.5;            ///< sphere, disk, cylinder
+    glm::dvec3 size{1, 1, 1};       ///< box (x, y, z); plane and quad use x and z
+    double height = 1;              ///< cylinder, along y, centred on the origin
+    std::string file;               ///< mesh, bezier_patches: resolved path
+    int tessellation = 16;          ///< bezier_patches: quads per patch side
+
+    bool operator==(const ShapeDesc& o) const {
+        return type == o.type && radius == o.radius && size == o.size && height == o.height && file == o.file &&
+               tessellation == o.tessellation;
+    }
+};
+
+enum class MaterialType { Diffuse, Metal, Glass, Emissive };
+
+/// A material; every number is animatable.
+struct MaterialDesc {
+    std::string name;
+    MaterialType type = MaterialType::Diffuse;
+    ColorChannel color{glm::dvec3(0.8, 0.8, 0.8)};  ///< albedo, metal reflectance, glass tint, emission colour
+    ScalarChannel roughness{0.2};                   ///< metal: GGX alpha = roughness^2
+    ScalarChannel ior{1.5};                         ///< glass
+    ScalarChannel intensity{1.0};                   ///< emissive: radiance = color * intensity
+};
+
+struct ObjectDesc {
+    std::string name;
+    ShapeDesc shape;
+    /// The object's own copy of its material, with the object's overrides (`color`) applied.
+    MaterialDesc material;
+    Vec3Channel position{glm::dvec3(0)};
+    Vec3Channel rotation{glm::dvec3(0)};     ///< Euler degrees, X then Y then Z about the parent's axes
+    std::optional<QuatChannel> orientation;  ///< replaces rotation when set
+    Vec3Channel scale{glm::dvec3(1)};
+    ScalarChannel visible{1.0};              ///< visible where >= 0.5; step interpolated
+    int parent = -1;                         ///< index into SceneDesc::objects
+};
+
+enum class LightType { Point, Spot, Directional, Quad, Sphere };
+
+struct LightDesc {
+    std::string name;
+    LightType type = LightType::Point;
+    Vec3Channel position{glm::dvec3(0, 5, 0)};
+    /// Where spot, directional and quad lights point: a direction, or the direction to `target`.
+    Vec3Channel direction{glm::dvec3(0, -1, 0)};
+    std::optional<Vec3Channel> target;
+    ColorChannel color{glm::dvec3(1)};
+    /// point, spot: radiant intensity (W/sr); directional: irradiance (W/m^2) on a facing surface;
+    /// quad, sphere: emitted radiance.
+    ScalarChannel intensity{1.0};
+    ScalarChannel angle{30.0};  ///< spot: half-angle of the cone, degrees
+    ScalarChannel blend{0.15};  ///< spot: fraction of the cone over which the edge falls off
+    glm::dvec2 size{1, 1};      ///< quad: width and height
+    double radius = 0.5;        ///< sphere
+};
+
+enum class EnvironmentType { Constant, Gradient };
+
+struct EnvironmentDesc {
+    EnvironmentType type = EnvironmentType::Constant;
+    ColorChannel color{glm::dvec3(0)};   ///< constant
+    ColorChannel top{glm::dvec3(0)};     ///< gradient: straight up
+    ColorChannel bottom{glm::dvec3(0)};  ///< gradient: straight down
+    ScalarChannel intensity{1.0};
+};
+
+/// A whole scene.
+struct SceneDesc {
+    std::string sourcePath;  ///< the file it was loaded from, or empty
+    RenderSettings render;
+    CameraDesc camera;
+    EnvironmentDesc environment;
+    std::vector<MaterialDesc> materials;  ///< the named materials (objects hold copies)
+    std::vector<LightDesc> lights;
+    std::vector<ObjectDesc> objects;
+
+    int findObject(const std::string& name) const;
+    int findLight(const std::string& name) const;
+};
+
+}  // namespace keyray::scene

@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// A frame snapshot: every value of a scene evaluated at one time. Plain data for the render layer.
+
+#include <keyray/scene/scene_desc.hpp>
+
+#include <glm/mat4x4.hpp>
+
+#include <vector>
+
+namespace keyray::scene {
+
+struct CameraState {
+    glm::dvec3 position{0};
+    glm::dvec3 forward{0, 0, 1};  ///< unit, towards the look-at point
+    glm::dvec3 up{0, 1, 0};       ///< unit, orthogonal to forward
+    glm::dvec3 right{1, 0, 0};    ///< unit, forward x up: image x grows to the right
+    double fovDegrees = 40;       ///< vertical
+};
+
+struct MaterialState {
+    MaterialType type = MaterialType::Diffuse;
+    glm::dvec3 color{0.8};
+    double roughness = 0.2;
+    double ior = 1.5;
+    double intensity = 1;
+};
+
+struct ObjectState {
+    glm::dmat4 worldFromObject{1.0};
+    bool visible = true;
+    MaterialState material;
+};
+
+struct LightState {
+    LightType type = LightType::Point;
+    glm::dvec3 position{0};
+    glm::dvec3 direction{0, -1, 0};  ///< unit: where the light points
+    glm::dvec3 radiance{1};          ///< color * intensity (see LightDesc::intensity for the unit)
+    double cosOuter = 0, cosInner = 0;  ///< spot: cosines of the cone edge and of the full-intensity core
+    glm::dvec2 size{1, 1};
+    double radius = 0.5;
+};
+
+struct EnvironmentState {
+    EnvironmentType type = EnvironmentType::Constant;
+    glm::dvec3 color{0}, top{0}, bottom{0};
+};
+
+struct FrameSnapshot {
+    double frame = 0;
+    double time = 0;
+    CameraState camera;
+    std::vector<ObjectState> objects;  ///< parallel to SceneDesc::objects
+    std::vector<LightState> lights;    ///< parallel to SceneDesc::lights
+    EnvironmentState environment;
+};
+
+/// The object-from-local transform of one object at time t: translate x rotate x scale.
+glm::dmat4 localTransform(const ObjectDesc& object, double time);
+/// World-from-object transforms of every object at time t, parents applied.
+std::vector<glm::dmat4> worldTransforms(const SceneDesc& scene, double time);
+/// Evaluates every channel of \p scene at \p frame (time = scene.render.timeOfFrame(frame)).
+FrameSnapshot evaluate(const SceneDesc& scene, double frame);
+
+}  // namespace keyray::scene

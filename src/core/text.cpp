@@ -1,0 +1,43 @@
+#include <keyray/core/text.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <numeric>
+
+namespace keyray {
+
+std::size_t editDistance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    std::iota(row.begin(), row.end(), 0);
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+std::optional<std::string> closest(std::string_view word, const std::vector<std::string_view>& candidates) {
+    std::optional<std::string> best;
+    std::size_t bestDistance = std::min<std::size_t>(2, (word.size() + 1) / 2 - (word.size() > 1 ? 0 : 1));
+    for (std::string_view candidate : candidates) {
+        const std::size_t d = editDistance(word, candidate);
+        if (d <= bestDistance && d > 0 && (!best || d < bestDistance)) {
+            best = std::string(candidate);
+            bestDistance = d;
+        }
+    }
+    return best;
+}
+
+std::string formatNumber(double value) {
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+}
+
+}  // namespace keyray

@@ -1,0 +1,111 @@
+#include <keyray/scene/channels.hpp>
+#include <keyray/scene/snapshot.hpp>
+
+namespace keyray::scene {
+namespace {
+
+std::vector<double> components(double v) { return {v}; }
+std::vector<double> components(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+
+template <typename T>
+NamedChannel named(std::string name, const anim::Channel<T>& channel, std::vector<std::string> columns) {
+    NamedChannel c;
+    c.name = std::move(name);
+    c.components = std::move(columns);
+    for (const auto& key : channel.keys()) c.keyTimes.push_back(key.time);
+    c.animated = channel.isAnimated();
+    c.evaluate = [&channel](double t) { return components(channel.value(t)); };
+    return c;
+}
+
+const std::vector<std::string> kXyz{"x", "y", "z"};
+const std::vector<std::string> kRgb{"r", "g", "b"};
+const std::vector<std::string> kValue{"value"};
+
+NamedChannel worldPosition(const SceneDesc& scene, std::size_t index, std::string name) {
+    NamedChannel c;
+    c.name = std::move(name);
+    c.components = kXyz;
+    for (int i = int(index); i >= 0; i = scene.objects[std::size_t(i)].parent) {
+        const ObjectDesc& o = scene.objects[std::size_t(i)];
+        c.animated |= o.position.isAnimated() || o.rotation.isAnimated() || o.scale.isAnimated() ||
+                      (o.orientation && o.orientation->isAnimated());
+    }
+    c.evaluate = [&scene, index](double t) {
+        const glm::dmat4 world = worldTransforms(scene, t)[index];
+        return std::vector<double>{world[3].x, world[3].y, world[3].z};
+    };
+    return c;
+}
+
+}  // namespace
+
+std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
+    std::vector<NamedChannel> out;
+    const CameraDesc& camera = scene.camera;
+    out.push_back(named("camera.position", camera.position, kXyz));
+    if (camera.lookAtObject >= 0)
+        out.push_back(worldPosition(scene, std::size_t(camera.lookAtObject), "camera.look_at"));
+    else
+        out.push_back(named("camera.look_at", camera.lookAt, kXyz));
+    out.push_back(named("camera.up", camera.up, kXyz));
+    out.push_back(named("camera.fov", camera.fov, kValue));
+
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const ObjectDesc& o = scene.objects[i];
+        const std::string prefix = "objects." + o.name + ".";
+        out.push_back(named(prefix + "position", o.position, kXyz));
+        if (o.orientation) {
+            NamedChannel c;
+            c.name = prefix + "orientation";
+            c.components = {"w", "x", "y", "z"};
+            for (const auto& key : o.orientation->keys()) c.keyTimes.push_back(key.time);
+            c.animated = o.orientation->isAnimated();
+            const QuatChannel& q = *o.orientation;
+            c.evaluate = [&q](double t) {
+                const glm::dquat v = q.value(t);
+                return std::vector<double>{v.w, v.x, v.y, v.z};
+            };
+            out.push_back(std::move(c));
+        } else {
+            out.push_back(named(prefix + "rotation", o.rotation, kXyz));
+        }
+        out.push_back(named(prefix + "scale", o.scale, kXyz));
+        out.push_back(named(prefix + "visible", o.visible, kValue));
+        out.push_back(named(prefix + "color", o.material.color, kRgb));
+        switch (o.material.type) {
+            case MaterialType::Metal: out.push_back(named(prefix + "roughness", o.material.roughness, kValue)); break;
+            case MaterialType::Glass: out.push_back(named(prefix + "ior", o.material.ior, kValue)); break;
+            case MaterialType::Emissive: out.push_back(named(prefix + "intensity", o.material.intensity, kValue)); break;
+            case MaterialType::Diffuse: break;
+        }
+        out.push_back(worldPosition(scene, i, prefix + "world_position"));
+    }
+
+    for (const LightDesc& light : scene.lights) {
+        const std::string prefix = "lights." + light.name + ".";
+        if (light.type != LightType::Directional) out.push_back(named(prefix + "position", light.position, kXyz));
+        out.push_back(named(prefix + "color", light.color, kRgb));
+        out.push_back(named(prefix + "intensity", light.intensity, kValue));
+        if (light.type == LightType::Spot || light.type == LightType::Directional || light.type == LightType::Quad) {
+            if (light.target) out.push_back(named(prefix + "target", *light.target, kXyz));
+            else out.push_back(named(prefix + "direction", light.direction, kXyz));
+        }
+        if (light.type == LightType::Spot) {
+            out.push_back(named(prefix + "angle", light.angle, kValue));
+            out.push_back(named(prefix + "blend", light.blend, kValue));
+        }
+    }
+
+    const EnvironmentDesc& env = scene.environment;
+    if (env.type == EnvironmentType::Constant) {
+        out.push_back(named("environment.color", env.color, kRgb));
+    } else {
+        out.push_back(named("environment.top", env.top, kRgb));
+        out.push_back(named("environment.bottom", env.bottom, kRgb));
+    }
+    out.push_back(named("environment.intensity", env.intensity, kValue));
+    return out;
+}
+
+}  // namespace keyray::scene

@@ -1,0 +1,143 @@
+#include <keyray/scene/snapshot.hpp>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+
+namespace keyray::scene {
+namespace {
+
+glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
+    const double length = glm::length(v);
+    return length > 1e-12 && std::isfinite(length) ? v / length : fallback;
+}
+
+CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double time) {
+    const CameraDesc& desc = scene.camera;
+    CameraState camera;
+    camera.position = desc.position.value(time);
+    const glm::dvec3 target = desc.lookAtObject >= 0 ? glm::dvec3(world[std::size_t(desc.lookAtObject)][3])
+                                                     : desc.lookAt.value(time);
+    camera.forward = safeNormalize(target - camera.position, glm::dvec3(0, 0, 1));
+    glm::dvec3 up = safeNormalize(desc.up.value(time), glm::dvec3(0, 1, 0));
+    if (std::fabs(glm::dot(up, camera.forward)) > 1 - 1e-9)  // looking along up: any perpendicular will do
+        up = std::fabs(camera.forward.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    camera.right = glm::normalize(glm::cross(camera.forward, up));
+    camera.up = glm::cross(camera.right, camera.forward);
+    camera.fovDegrees = desc.fov.value(time);
+    return camera;
+}
+
+MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
+    MaterialState m;
+    m.type = desc.type;
+    m.color = desc.color.value(time);
+    m.roughness = desc.roughness.value(time);
+    m.ior = desc.ior.value(time);
+    m.intensity = desc.intensity.value(time);
+    return m;
+}
+
+LightState evaluateLight(const LightDesc& desc, double time) {
+    LightState light;
+    light.type = desc.type;
+    light.position = desc.position.value(time);
+    const glm::dvec3 direction = desc.target ? desc.target->value(time) - light.position : desc.direction.value(time);
+    light.direction = safeNormalize(direction, glm::dvec3(0, -1, 0));
+    light.radiance = desc.color.value(time) * desc.intensity.value(time);
+    const double angle = glm::radians(glm::clamp(desc.angle.value(time), 0.0, 90.0));
+    const double blend = glm::clamp(desc.blend.value(time), 0.0, 1.0);
+    light.cosOuter = std::cos(angle);
+    light.cosInner = std::cos(angle * (1 - blend));
+    light.size = desc.size;
+    light.radius = desc.radius;
+    return light;
+}
+
+}  // namespace
+
+int SceneDesc::findObject(const std::string& name) const {
+    for (std::size_t i = 0; i < objects.size(); ++i)
+        if (objects[i].name == name) return int(i);
+    return -1;
+}
+
+int SceneDesc::findLight(const std::string& name) const {
+    for (std::size_t i = 0; i < lights.size(); ++i)
+        if (lights[i].name == name) return int(i);
+    return -1;
+}
+
+glm::dmat4 localTransform(const ObjectDesc& object, double time) {
+    const glm::dmat4 translate = glm::translate(glm::dmat4(1.0), object.position.value(time));
+    glm::dmat4 rotate(1.0);
+    if (object.orientation) {
+        rotate = glm::mat4_cast(object.orientation->value(time));
+    } else {
+        // X, then Y, then Z, about the parent's (fixed) axes: R = Rz Ry Rx
+        const glm::dvec3 degrees = object.rotation.value(time);
+        rotate = glm::rotate(glm::dmat4(1.0), glm::radians(degrees.z), glm::dvec3(0, 0, 1)) *
+                 glm::rotate(glm::dmat4(1.0), glm::radians(degrees.y), glm::dvec3(0, 1, 0)) *
+                 glm::rotate(glm::dmat4(1.0), glm::radians(degrees.x), glm::dvec3(1, 0, 0));
+    }
+    const glm::dmat4 scale = glm::scale(glm::dmat4(1.0), object.scale.value(time));
+    return translate * rotate * scale;
+}
+
+std::vector<glm::dmat4> worldTransforms(const SceneDesc& scene, double time) {
+    // Parents may come after their children in the list; resolve by walking up (the loader rejects cycles)
+    const std::size_t count = scene.objects.size();
+    std::vector<glm::dmat4> world(count);
+    std::vector<char> done(count, 0);
+    std::vector<std::size_t> chain;
+    for (std::size_t i = 0; i < count; ++i) {
+        chain.clear();
+        for (std::size_t j = i; !done[j];) {
+            chain.push_back(j);
+            const int parent = scene.objects[j].parent;
+            if (parent < 0) break;
+            j = std::size_t(parent);
+        }
+        for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+            const ObjectDesc& object = scene.objects[*it];
+            const glm::dmat4 local = localTransform(object, time);
+            world[*it] = object.parent < 0 ? local : world[std::size_t(object.parent)] * local;
+            done[*it] = 1;
+        }
+    }
+    return world;
+}
+
+FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
+    FrameSnapshot snapshot;
+    snapshot.frame = frame;
+    snapshot.time = scene.render.timeOfFrame(frame);
+    const double time = snapshot.time;
+    const std::vector<glm::dmat4> world = worldTransforms(scene, time);
+
+    snapshot.objects.reserve(scene.objects.size());
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const ObjectDesc& desc = scene.objects[i];
+        ObjectState object;
+        object.worldFromObject = world[i];
+        // Visibility is inherited: a hidden parent hides its children
+        object.visible = desc.visible.value(time) >= 0.5;
+        for (int p = desc.parent; p >= 0 && object.visible; p = scene.objects[std::size_t(p)].parent)
+            object.visible = scene.objects[std::size_t(p)].visible.value(time) >= 0.5;
+        object.material = evaluateMaterial(desc.material, time);
+        snapshot.objects.push_back(object);
+    }
+    snapshot.camera = evaluateCamera(scene, world, time);
+    for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, time));
+
+    const EnvironmentDesc& env = scene.environment;
+    const double intensity = env.intensity.value(time);
+    snapshot.environment.type = env.type;
+    snapshot.environment.color = env.color.value(time) * intensity;
+    snapshot.environment.top = env.top.value(time) * intensity;
+    snapshot.environment.bottom = env.bottom.value(time) * intensity;
+    return snapshot;
+}
+
+}  // namespace keyray::scene
