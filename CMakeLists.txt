@@ -16,6 +16,8 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 # Debian's OpenImageIO CMake target names OpenCV's include folder; the pkg-config target does not
 find_package(PkgConfig REQUIRED)
@@ -39,12 +41,21 @@ add_library(keyray STATIC
   src/scene/channels.cpp
   src/io/image_file.cpp
   src/io/plot.cpp
+  src/io/sequence.cpp
+  src/render/shapes.cpp
+  src/render/render_scene.cpp
+  src/render/bsdf.cpp
+  src/render/lights.cpp
+  src/render/integrator.cpp
+  src/render/film.cpp
+  src/render/renderer.cpp
   src/cli/app.cpp
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
+  src/cli/render_command.cpp
 )
 target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO)
+target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb)
 target_compile_definitions(keyray PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
 
 # --- The thin executable, at build/keyray ---

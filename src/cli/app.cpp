@@ -32,6 +32,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     app.require_subcommand(1);
 
     const std::vector<Command> commands{
+        addRender(app),
         addValidate(app),
         addEval(app),
         addPlot(app),

@@ -17,6 +17,8 @@ struct Command {
     Action action;
 };
 
+/// Adds `keyray render`.
+Command addRender(CLI::App& app);
 /// Adds `keyray spline-demo`.
 Command addSplineDemo(CLI::App& app);
 /// Adds `keyray validate`.

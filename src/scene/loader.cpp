@@ -563,7 +563,7 @@ ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) 
 
 void readDirection(const Loader& L, MapReader& map, LightDesc& light) {
     const Node* direction = map.get("direction");
-    const Node* target = map.get("target");
+    const Node* target = light.type == LightType::Directional ? nullptr : map.get("target");
     if (direction && target) L.fail(*target, map.path(), "give either 'direction' or 'target', not both");
     if (direction) light.direction = vec3Channel(L, *direction, map.path("direction"));
     if (target) light.target = vec3Channel(L, *target, map.path("target"));

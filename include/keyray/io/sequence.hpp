@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// Image sequences: frame selections ("1-96:2,100") and frame file names ("frame_####.png").
+
+#include <string>
+#include <vector>
+
+namespace keyray::io {
+
+/// Parses a frame selection: comma-separated items, each a frame "N", a range "A-B", or a range with a
+/// step "A-B:S". Frames are returned sorted, without duplicates. Throws keyray::Error (Usage).
+std::vector<int> parseFrameSelection(const std::string& text);
+
+/// The file name of \p frame in \p pattern: the last run of '#' becomes the zero-padded frame number
+/// (Blender's convention); a pattern without '#' gets "_####" before its extension.
+std::string framePath(const std::string& pattern, int frame);
+
+/// The pattern with the '#' convention applied (a pattern without '#' gets "_####").
+std::string normalisePattern(const std::string& pattern);
+
+}  // namespace keyray::io

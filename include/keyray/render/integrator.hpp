@@ -1,0 +1,50 @@
+#pragma once
+/// \file
+/// The path tracer: next-event estimation with multiple importance sampling (power heuristic) at every
+/// non-specular vertex, Russian roulette after a few bounces.
+
+#include <keyray/render/lights.hpp>
+#include <keyray/render/render_scene.hpp>
+#include <keyray/render/sampling.hpp>
+
+#include <cstdint>
+
+namespace keyray::render {
+
+/// Ray counts by kind.
+struct RayCounts {
+    std::uint64_t camera = 0, bounce = 0, shadow = 0;
+    RayCounts& operator+=(const RayCounts& o) {
+        camera += o.camera;
+        bounce += o.bounce;
+        shadow += o.shadow;
+        return *this;
+    }
+    std::uint64_t total() const { return camera + bounce + shadow; }
+};
+
+/// What the first hit of a camera ray saw, for the AOVs.
+struct FirstHit {
+    bool hit = false;
+    float distance = 0;
+    glm::vec3 normal{0};
+    glm::vec3 albedo{0};
+};
+
+class PathTracer {
+public:
+    PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces)
+        : scene_(scene), lights_(lights), frame_(frame), maxBounces_(maxBounces) {}
+
+    /// Radiance arriving at origin from direction (unit). Rays of non-finite origin or direction are
+    /// never traced: the result is then NaN, for the caller to drop.
+    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first) const;
+
+private:
+    const RenderScene& scene_;
+    const LightSet& lights_;
+    const scene::FrameSnapshot& frame_;
+    int maxBounces_;
+};
+
+}  // namespace keyray::render

@@ -1,0 +1,71 @@
+#pragma once
+/// \file
+/// Every source of light in one frame, for next-event estimation and multiple importance sampling:
+/// point, spot and directional lights (delta), quad and sphere area lights, emissive objects, and the
+/// environment. With up to kSampleAllLimit lights every light is sampled at each shading point (one
+/// shadow ray each); with more, one light is chosen uniformly.
+
+#include <keyray/render/render_scene.hpp>
+#include <keyray/render/sampling.hpp>
+#include <keyray/scene/snapshot.hpp>
+
+#include <algorithm>
+#include <vector>
+
+namespace keyray::render {
+
+struct LightSample {
+    glm::vec3 wi{0};       ///< unit, from the shading point towards the light
+    float distance = 0;    ///< to the sampled point; infinity for directional and environment
+    glm::vec3 radiance{0}; ///< arriving radiance (delta lights: irradiance-like term incl. 1/d^2)
+    float pdf = 0;         ///< solid angle, selection included; for delta lights the selection only
+    bool delta = false;
+};
+
+class LightSet {
+public:
+    LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene);
+
+    static constexpr std::size_t kSampleAllLimit = 8;
+
+    bool empty() const { return lights_.empty(); }
+    std::size_t size() const { return lights_.size(); }
+    /// True when every light is sampled at each shading point; else sampleIndex() picks one.
+    bool sampleAll() const { return lights_.size() <= kSampleAllLimit; }
+    /// The light to sample when not sampling all.
+    std::size_t pick(float u) const { return std::min(lights_.size() - 1, std::size_t(u * float(lights_.size()))); }
+    /// Samples a point on light \p index as seen from p (normal n faces the outgoing side).
+    bool sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const;
+    /// Radiance emitted by a surface hit of an emitter instance towards -direction.
+    glm::vec3 emitted(const SurfaceHit& hit, const glm::vec3& direction) const;
+    /// Solid-angle density (selection included) with which sample() from p would choose the hit point.
+    float pdfHit(const glm::vec3& p, const SurfaceHit& hit) const;
+    /// Environment radiance arriving along -direction... i.e. seen looking along direction.
+    glm::vec3 environment(const glm::vec3& direction) const;
+    /// Density (selection included) of sampling the environment along direction from a point with normal n.
+    float pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const;
+    /// True when the instance emits (an area light or an emissive object).
+    bool isEmitter(unsigned instance) const { return emitterOf_[instance] >= 0; }
+
+private:
+    enum class Kind { Point, Spot, Directional, Quad, Sphere, Object, Environment };
+    struct Entry {
+        Kind kind;
+        glm::vec3 position{0}, direction{0}, radiance{0};
+        float cosOuter = 0, cosInner = 0, radius = 0;
+        glm::vec3 axisU{0}, axisV{0};  // quad: full edge vectors
+        int instance = -1;
+        float area = 0;                // quad: world area; object: object-space area
+        bool twoSided = false;
+    };
+    float pdfArea(const Entry& e, const SurfaceHit& hit) const;
+    float selection() const { return sampleAll() ? 1.0f : 1.0f / float(lights_.size()); }
+
+    const RenderScene& scene_;
+    std::vector<Entry> lights_;
+    std::vector<int> emitterOf_;  // per instance: index into lights_, or -1
+    scene::EnvironmentState environment_;
+    bool hasEnvironment_ = false;
+};
+
+}  // namespace keyray::render

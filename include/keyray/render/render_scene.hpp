@@ -1,0 +1,112 @@
+#pragma once
+/// \file
+/// The Embree side of a scene. Built once per scene: one Embree scene per distinct shape (prototype),
+/// and every object, and every area light, an instance in a dynamic top-level scene attached with its
+/// own index as geometry ID. Per frame only the instance transforms that changed are set, hidden objects
+/// are disabled rather than removed, and only the top level is recommitted.
+
+#include <keyray/render/shapes.hpp>
+#include <keyray/scene/snapshot.hpp>
+
+#include <embree3/rtcore.h>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace keyray::render {
+
+/// An Embree device that records the first error its callback reports; check() throws it (as
+/// keyray::Error) after the call that caused it, never from inside the callback.
+class EmbreeDevice {
+public:
+    explicit EmbreeDevice(const std::string& config = "");
+    ~EmbreeDevice();
+    EmbreeDevice(const EmbreeDevice&) = delete;
+    EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+    RTCDevice get() const { return device_; }
+    void check(const char* what) const;
+
+private:
+    static void onError(void* self, RTCError code, const char* message);
+    RTCDevice device_;
+    mutable std::mutex mutex_;
+    mutable std::string error_;
+};
+
+/// One instance of the top-level scene: an object, or an area light (quad or sphere).
+struct Instance {
+    int prototype = 0;
+    int object = -1;      ///< index into the scene's objects, or -1 for an area light
+    int areaLight = -1;   ///< index into the scene's lights, or -1 for an object
+    bool visible = true;
+    glm::mat4 worldFromObject{1.0f};
+    glm::mat4 objectFromWorld{1.0f};
+    glm::mat3 normalFromObject{1.0f};  ///< inverse transpose of the linear part
+    float determinant = 1;             ///< of the linear part: volume scale
+};
+
+/// What a ray hit.
+struct SurfaceHit {
+    glm::vec3 position;
+    glm::vec3 geometricNormal;  ///< unit, world space, as wound (outward for closed shapes)
+    glm::vec3 shadingNormal;    ///< unit, world space, on the same side as geometricNormal
+    glm::vec3 objectNormal;     ///< unit, object space (for emitter pdfs)
+    float distance;
+    unsigned instance;
+    unsigned primitive;
+    bool twoSided;
+};
+
+struct UpdateStats {
+    double updateSeconds = 0;  ///< setting transforms and flags
+    double commitSeconds = 0;  ///< rtcCommitScene of the top level
+    std::size_t changed = 0;   ///< instances whose transform or visibility changed
+};
+
+class RenderScene {
+public:
+    RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device);
+    ~RenderScene();
+    RenderScene(const RenderScene&) = delete;
+    RenderScene& operator=(const RenderScene&) = delete;
+
+    /// Brings the instances to \p frame and recommits the top level.
+    UpdateStats update(const scene::FrameSnapshot& frame);
+
+    /// Closest hit along origin + t dir for t in (0, tfar); direction need not be unit.
+    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit) const;
+    /// Any hit for t in (0, tfar).
+    bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const;
+
+    const std::vector<Instance>& instances() const { return instances_; }
+    const Prototype& prototype(int index) const { return prototypes_[std::size_t(index)]; }
+    std::size_t prototypeCount() const { return prototypes_.size(); }
+    /// Seconds spent building the prototypes' BVHs.
+    double buildSeconds() const { return buildSeconds_; }
+
+private:
+    int addPrototype(const scene::ShapeDesc& shape);
+    void setTransform(std::size_t index, const glm::dmat4& worldFromObject);
+
+    EmbreeDevice& device_;
+    std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
+    std::vector<Prototype> prototypes_;
+    std::vector<RTCScene> prototypeScenes_;
+    RTCScene top_ = nullptr;
+    std::vector<RTCGeometry> instanceGeometries_;
+    std::vector<Instance> instances_;
+    std::vector<glm::dmat4> lastTransforms_;
+    bool committed_ = false;
+    double buildSeconds_ = 0;
+};
+
+/// The world-from-object transform of an area light's instance: the unit quad (in XZ, normal +Y) or
+/// unit-radius sphere moved to the light.
+glm::dmat4 areaLightTransform(const scene::LightState& light);
+
+}  // namespace keyray::render

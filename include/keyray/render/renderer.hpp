@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// Renders frames of a scene: evaluate the description at the frame's time, update the Embree scene,
+/// trace every pixel's samples in tiles over TBB, return the film.
+
+#include <keyray/render/film.hpp>
+#include <keyray/render/integrator.hpp>
+#include <keyray/render/render_scene.hpp>
+#include <keyray/scene/scene_desc.hpp>
+
+#include <atomic>
+#include <functional>
+
+namespace keyray::render {
+
+struct RenderSettingsOverride {
+    int width = 0, height = 0;  ///< 0: the scene's
+    int spp = 0;                ///< 0: the scene's
+    std::int64_t seed = -1;     ///< -1: the scene's
+    bool fixedNoise = false;    ///< the same noise pattern every frame (A/B comparisons)
+    bool aovs = false;
+};
+
+struct FrameStats {
+    double evaluateSeconds = 0;
+    UpdateStats update;
+    double renderSeconds = 0;
+    RayCounts rays;
+    std::uint64_t droppedSamples = 0;  ///< NaN or infinite samples, left out of their pixel
+};
+
+/// Called from render threads after each finished tile: (tiles done, tiles in the frame).
+using TileProgress = std::function<void(std::size_t, std::size_t)>;
+
+class Renderer {
+public:
+    static constexpr int kTileSize = 16;
+
+    Renderer(const scene::SceneDesc& scene, RenderSettingsOverride settings);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int spp() const { return spp_; }
+    const RenderScene& renderScene() const { return *renderScene_; }
+
+    /// Renders frame \p frame (frame numbers as in the scene; fractional allowed).
+    Film render(double frame, FrameStats& stats, const TileProgress& progress = {});
+
+private:
+    const scene::SceneDesc& scene_;
+    RenderSettingsOverride settings_;
+    int width_, height_, spp_;
+    std::uint64_t seed_;
+    EmbreeDevice device_;
+    std::unique_ptr<RenderScene> renderScene_;
+};
+
+}  // namespace keyray::render

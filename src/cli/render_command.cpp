@@ -1,0 +1,213 @@
+// keyray render: renders a scene's frames to an image sequence.
+
+#include "commands.hpp"
+
+#include <keyray/cli/app.hpp>
+#include <keyray/core/error.hpp>
+#include <keyray/io/image_file.hpp>
+#include <keyray/io/sequence.hpp>
+#include <keyray/render/renderer.hpp>
+#include <keyray/scene/loader.hpp>
+
+#include <tbb/global_control.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <mutex>
+#include <ostream>
+#include <regex>
+#include <sstream>
+
+namespace keyray::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderOptions {
+    std::string scene, output, frames, resolution;
+    int spp = 0, threads = 0;
+    double scale = 1;
+    std::int64_t seed = -1;
+    bool overwrite = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string duration(double seconds) {
+    std::ostringstream out;
+    if (seconds < 60) out << std::fixed << std::setprecision(seconds < 10 ? 2 : 1) << seconds << " s";
+    else out << int(seconds / 60) << " min " << int(std::fmod(seconds, 60)) << " s";
+    return out.str();
+}
+
+/// The progress line on a terminal: frames, samples, elapsed time and ETA, redrawn in place.
+class Progress {
+public:
+    Progress(std::ostream& err, bool terminal, bool quiet, std::size_t frames)
+        : err_(err), terminal_(terminal), quiet_(quiet), frames_(frames), start_(std::chrono::steady_clock::now()) {}
+
+    void tile(std::size_t frameIndex, std::size_t done, std::size_t total, int spp) {
+        if (quiet_ || !terminal_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        const double elapsed = secondsSince(start_);
+        const double fraction = (double(frameIndex) + double(done) / double(total)) / double(frames_);
+        if (elapsed - lastDraw_ < 0.1 && done != total) return;
+        lastDraw_ = elapsed;
+        constexpr int kWidth = 28;
+        const int filled = int(fraction * kWidth);
+        err_ << "\r[" << std::string(std::size_t(filled), '#') << std::string(std::size_t(kWidth - filled), ' ') << "] frame "
+             << frameIndex + 1 << "/" << frames_ << ", " << spp << " spp, " << duration(elapsed);
+        if (fraction > 0.01) err_ << ", ETA " << duration(elapsed / fraction - elapsed);
+        err_ << "   " << std::flush;
+    }
+    void frameDone(const std::string& line) {
+        if (quiet_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (terminal_) err_ << "\r\033[K";
+        err_ << line << "\n" << std::flush;
+    }
+
+private:
+    std::ostream& err_;
+    bool terminal_, quiet_;
+    std::size_t frames_;
+    std::chrono::steady_clock::time_point start_;
+    std::mutex mutex_;
+    double lastDraw_ = -1;
+};
+
+void parseResolution(const std::string& text, render::RenderSettingsOverride& o) {
+    static const std::regex pattern(R"(^(\d{1,5})x(\d{1,5})$)");
+    std::smatch m;
+    if (!std::regex_match(text, m, pattern)) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + text + "'");
+    o.width = std::stoi(m[1]);
+    o.height = std::stoi(m[2]);
+    if (o.width < 1 || o.height < 1 || o.width > 32768 || o.height > 32768)
+        throw Error(ErrorKind::Usage, "--resolution: sizes must be 1 to 32768, got '" + text + "'");
+}
+
+std::string extensionOf(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+}  // namespace
+
+Command addRender(CLI::App& app) {
+    auto o = std::make_shared<RenderOptions>();
+    CLI::App* c = app.add_subcommand("render", "Render a scene's frames to a PNG or EXR sequence");
+    c->add_option("scene", o->scene, "Scene file (.yaml)")->required();
+    c->add_option("-o,--output", o->output, "Output pattern, e.g. out/frame_####.png (default: the scene's render.output)");
+    c->add_option("--frames", o->frames, "Frames to render: N, A-B, A-B:STEP, comma-separated (default: all)");
+    c->add_option("--spp", o->spp, "Samples per pixel (default: the scene's)")->check(CLI::Range(1, 1 << 20));
+    c->add_option("--resolution", o->resolution, "WIDTHxHEIGHT (default: the scene's)");
+    c->add_option("--scale", o->scale, "Scale the resolution, e.g. 0.5")->check(CLI::Range(0.01, 16.0));
+    c->add_option("--threads", o->threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
+    c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(CLI::NonNegativeNumber);
+    c->add_flag("--overwrite", o->overwrite, "Render frames whose file exists (default: skip them, resuming)");
+    c->add_flag("--quiet", o->quiet, "Print errors only");
+    c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
+    c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
+    c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
+    return {c, [o](std::ostream& out, std::ostream& err) {
+                const scene::SceneDesc scene = scene::loadScene(o->scene);
+                const scene::RenderSettings& r = scene.render;
+
+                render::RenderSettingsOverride settings;
+                settings.spp = o->spp;
+                settings.seed = o->seed;
+                settings.aovs = o->aovs;
+                settings.fixedNoise = o->fixedNoise;
+                if (!o->resolution.empty()) parseResolution(o->resolution, settings);
+                const int baseW = settings.width ? settings.width : r.width, baseH = settings.height ? settings.height : r.height;
+                settings.width = std::max(1, int(std::lround(baseW * o->scale)));
+                settings.height = std::max(1, int(std::lround(baseH * o->scale)));
+
+                const std::string pattern = io::normalisePattern(o->output.empty() ? r.output : o->output);
+                const std::string ext = extensionOf(pattern);
+                if (ext != ".png" && ext != ".exr")
+                    throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
+                if (o->aovs && ext != ".exr") throw Error(ErrorKind::Usage, "--aovs needs an .exr output, got " + pattern);
+
+                // The frames: the selection within the scene's range
+                std::vector<int> frames;
+                if (o->frames.empty()) {
+                    for (int f = r.firstFrame; f <= r.lastFrame; ++f) frames.push_back(f);
+                } else {
+                    std::vector<int> outside;
+                    for (int f : io::parseFrameSelection(o->frames)) (f >= r.firstFrame && f <= r.lastFrame ? frames : outside).push_back(f);
+                    if (!outside.empty() && !o->quiet)
+                        err << "keyray: warning: " << outside.size() << " selected frame" << (outside.size() == 1 ? " is" : "s are")
+                            << " outside the scene's frames " << r.firstFrame << "-" << r.lastFrame << " and skipped\n";
+                    if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no selected frame is inside the scene's frames");
+                }
+
+                std::unique_ptr<tbb::global_control> threads;
+                if (o->threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o->threads));
+
+                const auto start = std::chrono::steady_clock::now();
+                render::Renderer renderer(scene, settings);
+                const double buildSeconds = secondsSince(start);
+                Progress progress(err, isatty(STDERR_FILENO) != 0, o->quiet, frames.size());
+                render::FrameStats total;
+                double totalWrite = 0;
+                std::size_t rendered = 0, skipped = 0;
+                std::uint64_t dropped = 0;
+                if (o->stats)
+                    out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
+                        << renderer.renderScene().prototypeCount() << " shapes\n"
+                        << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
+
+                for (std::size_t i = 0; i < frames.size(); ++i) {
+                    const int frame = frames[i];
+                    const std::string path = io::framePath(pattern, frame);
+                    if (!o->overwrite && fs::exists(path)) {
+                        ++skipped;
+                        progress.frameDone("frame " + std::to_string(frame) + ": " + path + " exists, skipped (--overwrite renders it again)");
+                        continue;
+                    }
+                    io::createParentFolder(path);
+                    render::FrameStats stats;
+                    const render::Film film = renderer.render(frame, stats, [&](std::size_t done, std::size_t count) {
+                        progress.tile(i, done, count, renderer.spp());
+                    });
+                    const auto writeStart = std::chrono::steady_clock::now();
+                    if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8);
+                    else io::writeImageAtomically(film.exrImage(o->aovs), path, OIIO::TypeDesc::HALF);
+                    const double writeSeconds = secondsSince(writeStart);
+                    ++rendered;
+                    dropped += stats.droppedSamples;
+                    total.update.updateSeconds += stats.update.updateSeconds;
+                    total.update.commitSeconds += stats.update.commitSeconds;
+                    total.renderSeconds += stats.renderSeconds;
+                    total.rays += stats.rays;
+                    totalWrite += writeSeconds;
+                    progress.frameDone("frame " + std::to_string(frame) + ": " + path + " (" + duration(stats.renderSeconds) + ")");
+                    if (o->stats)
+                        out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
+                            << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
+                            << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
+                            << ',' << writeSeconds * 1e3 << '\n';
+                }
+                if (o->stats && rendered > 0)
+                    out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
+                        << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
+                        << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << totalWrite * 1e3 << '\n';
+                if (dropped > 0 && !o->quiet) err << "keyray: warning: " << dropped << " NaN or infinite samples were dropped\n";
+                if (!o->quiet)
+                    err << "rendered " << rendered << " frame" << (rendered == 1 ? "" : "s") << (skipped ? ", skipped " + std::to_string(skipped) : "")
+                        << " in " << duration(secondsSince(start)) << "\n";
+                return int(kExitOk);
+            }};
+}
+
+}  // namespace keyray::cli

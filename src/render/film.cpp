@@ -1,0 +1,70 @@
+#include <keyray/render/film.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace keyray::render {
+
+float linearToSrgb(float c) {
+    c = std::clamp(c, 0.0f, 1.0f);
+    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
+}
+
+OIIO::ImageBuf Film::linearImage() const {
+    OIIO::ImageBuf image(OIIO::ImageSpec(width_, height_, 3, OIIO::TypeDesc::FLOAT));
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) {
+            const Pixel& p = at(x, y);
+            const glm::vec3 mean = p.samples > 0 ? p.radiance / p.samples : glm::vec3(0);
+            const float values[3] = {mean.x, mean.y, mean.z};
+            image.setpixel(x, y, values);
+        }
+    return image;
+}
+
+OIIO::ImageBuf Film::displayImage(double exposure) const {
+    OIIO::ImageBuf image = linearImage();
+    const float scale = float(std::exp2(exposure));
+    for (OIIO::ImageBuf::Iterator<float> p(image); !p.done(); ++p)
+        for (int c = 0; c < 3; ++c) p[c] = linearToSrgb(p[c] * scale);
+    image.specmod().attribute("oiio:ColorSpace", "sRGB");
+    return image;
+}
+
+OIIO::ImageBuf Film::exrImage(bool aovs) const {
+    const int channels = aovs ? 11 : 4;
+    OIIO::ImageSpec spec(width_, height_, channels, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = {"R", "G", "B", "A"};
+    spec.alpha_channel = 3;
+    if (aovs) {
+        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}) spec.channelnames.push_back(name);
+        spec.z_channel = 4;
+    }
+    spec.attribute("oiio:ColorSpace", "Linear");
+    OIIO::ImageBuf image(spec);
+    std::vector<float> values(static_cast<std::size_t>(channels));
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) {
+            const Pixel& p = at(x, y);
+            const float n = p.samples > 0 ? p.samples : 1;
+            const glm::vec3 mean = p.radiance / n;
+            values[0] = mean.x;
+            values[1] = mean.y;
+            values[2] = mean.z;
+            values[3] = p.coverage / n;
+            if (aovs) {
+                const float c = p.coverage > 0 ? p.coverage : 1;
+                values[4] = p.coverage > 0 ? p.depth / c : std::numeric_limits<float>::infinity();
+                const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
+                for (int i = 0; i < 3; ++i) {
+                    values[std::size_t(5 + i)] = normal[i];
+                    values[std::size_t(8 + i)] = albedo[i];
+                }
+            }
+            image.setpixel(x, y, values.data());
+        }
+    return image;
+}
+
+}  // namespace keyray::render

@@ -1,0 +1,117 @@
+#include <keyray/render/bsdf.hpp>
+#include <keyray/render/integrator.hpp>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace keyray::render {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr int kRouletteDepth = 3;
+
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+/// A ray origin just off the surface, on the side of direction w, scaled to the coordinates' magnitude.
+glm::vec3 offset(const glm::vec3& p, const glm::vec3& n, const glm::vec3& w) {
+    const float scale = 1e-4f * (1 + std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}));
+    return p + (glm::dot(w, n) > 0 ? n : -n) * scale;
+}
+
+}  // namespace
+
+glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first) const {
+    const glm::vec3 nan(std::numeric_limits<float>::quiet_NaN());
+    glm::vec3 result(0), throughput(1);
+    bool specularBounce = true;  // the camera ray counts as specular: emitters seen directly get full weight
+    float bsdfPdf = 0;
+    glm::vec3 previousPoint(0), previousNormal(0);
+
+    for (int depth = 0;; ++depth) {
+        if (!finite(origin) || !finite(direction)) return nan;  // never let NaN reach Embree
+        SurfaceHit hit;
+        const bool found = scene_.intersect(origin, direction, kInfinity, hit);
+        (depth == 0 ? counts.camera : counts.bounce) += 1;
+
+        if (!found) {
+            const glm::vec3 env = lights_.environment(direction);
+            const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfEnvironment(direction, previousNormal));
+            result += throughput * env * weight;
+            break;
+        }
+        // Emitters: add what they send back, weighted against light sampling; they do not scatter
+        if (lights_.isEmitter(hit.instance)) {
+            const glm::vec3 le = lights_.emitted(hit, direction);
+            const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfHit(previousPoint, hit));
+            result += throughput * le * weight;
+            if (first && depth == 0) *first = {true, hit.distance, hit.shadingNormal, glm::vec3(le)};
+            break;
+        }
+        if (depth > maxBounces_) break;  // the ray was traced for its emitter hit only
+
+        const Instance& instance = scene_.instances()[hit.instance];
+        const scene::MaterialState& material = frame_.objects[std::size_t(instance.object)].material;
+        const Bsdf bsdf(material);
+        const glm::vec3 wo = -direction;
+        glm::vec3 ng = hit.geometricNormal, ns = hit.shadingNormal;
+        // Opaque surfaces are lit from the side the ray came from; glass keeps its orientation
+        if (material.type != scene::MaterialType::Glass && glm::dot(wo, ng) < 0) {
+            ng = -ng;
+            ns = -ns;
+        }
+        if (first && depth == 0) *first = {true, hit.distance, ns, bsdf.albedo()};
+        const Frame frame(ns);
+        const glm::vec3 woLocal = frame.toLocal(wo);
+
+        // Next-event estimation: every light when there are few, else one chosen at random
+        if (!bsdf.isSpecular() && !lights_.empty()) {
+            const bool all = lights_.sampleAll();
+            const std::size_t begin = all ? 0 : lights_.pick(rng.uniform());
+            const std::size_t end = all ? lights_.size() : begin + 1;
+            for (std::size_t index = begin; index < end; ++index) {
+                LightSample ls;
+                const glm::vec2 uLight = rng.uniform2();
+                if (!lights_.sample(index, hit.position, ns, uLight, ls) || glm::dot(ls.wi, ng) <= 0 || !(ls.pdf > 0)) continue;
+                const glm::vec3 wiLocal = frame.toLocal(ls.wi);
+                const glm::vec3 f = bsdf.eval(woLocal, wiLocal);
+                if (f == glm::vec3(0)) continue;
+                const glm::vec3 shadowOrigin = offset(hit.position, ng, ls.wi);
+                const float tfar = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
+                ++counts.shadow;
+                if (finite(shadowOrigin) && finite(ls.wi) && !scene_.occluded(shadowOrigin, ls.wi, tfar)) {
+                    const float weight = ls.delta ? 1 : powerHeuristic(ls.pdf, bsdf.pdf(woLocal, wiLocal));
+                    result += throughput * f * ls.radiance * (weight / ls.pdf);
+                }
+            }
+        }
+
+        // Continue the path
+        BsdfSample bs;
+        const glm::vec2 uBsdf = rng.uniform2();
+        const float uLobe = rng.uniform();
+        if (!bsdf.sample(woLocal, uBsdf, uLobe, bs)) break;
+        const glm::vec3 wi = frame.toWorld(bs.wi);
+        // A reflection must leave on the lit side of the true surface, a refraction through it
+        const bool transmitted = bs.wi.z * woLocal.z < 0;
+        if (!transmitted && glm::dot(wi, ng) * glm::dot(wo, ng) <= 0) break;
+        throughput *= bs.weight;
+        specularBounce = bs.specular;
+        bsdfPdf = bs.pdf;
+        previousPoint = hit.position;
+        previousNormal = ns;
+        origin = offset(hit.position, ng, wi);
+        direction = wi;
+
+        if (depth + 1 >= kRouletteDepth) {
+            const float survive = std::min(0.95f, std::max({throughput.x, throughput.y, throughput.z}));
+            if (rng.uniform() >= survive) break;
+            throughput /= survive;
+        }
+    }
+    return result;
+}
+
+}  // namespace keyray::render

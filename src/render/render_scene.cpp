@@ -1,0 +1,272 @@
+#include <keyray/render/render_scene.hpp>
+
+#include <keyray/core/error.hpp>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+#include <cmath>
+
+namespace keyray::render {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+scene::ShapeDesc unitQuad() {
+    scene::ShapeDesc s;
+    s.type = scene::ShapeType::Quad;
+    s.size = glm::dvec3(1);
+    return s;
+}
+
+scene::ShapeDesc unitSphere() {
+    scene::ShapeDesc s;
+    s.type = scene::ShapeType::Sphere;
+    s.radius = 1;
+    return s;
+}
+
+bool isAreaLight(const scene::LightDesc& light) {
+    return light.type == scene::LightType::Quad || light.type == scene::LightType::Sphere;
+}
+
+}  // namespace
+
+// --- EmbreeDevice ---
+
+EmbreeDevice::EmbreeDevice(const std::string& config) : device_(rtcNewDevice(config.empty() ? nullptr : config.c_str())) {
+    if (!device_) throw Error(ErrorKind::Internal, "Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
+    rtcSetDeviceErrorFunction(device_, &EmbreeDevice::onError, this);
+}
+
+EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
+
+void EmbreeDevice::onError(void* self, RTCError code, const char* message) {
+    auto* device = static_cast<EmbreeDevice*>(self);
+    std::lock_guard<std::mutex> lock(device->mutex_);
+    if (device->error_.empty()) device->error_ = "Embree error " + std::to_string(int(code)) + ": " + (message ? message : "");
+}
+
+void EmbreeDevice::check(const char* what) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (error_.empty()) return;
+    const std::string message = std::string(what) + ": " + error_;
+    error_.clear();
+    throw Error(ErrorKind::Internal, message);
+}
+
+// --- RenderScene ---
+
+glm::dmat4 areaLightTransform(const scene::LightState& light) {
+    const glm::dmat4 translate = glm::translate(glm::dmat4(1.0), light.position);
+    if (light.type == scene::LightType::Sphere) return glm::scale(translate, glm::dvec3(light.radius));
+    // Unit quad in XZ with normal +Y: rotate +Y onto the light's direction, scale to its size
+    const glm::dvec3 n = light.direction;
+    const glm::dvec3 helper = std::fabs(n.y) < 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+    const glm::dvec3 x = glm::normalize(glm::cross(helper, n));
+    const glm::dvec3 z = glm::cross(x, n);
+    glm::dmat4 rotate(1.0);
+    rotate[0] = glm::dvec4(x, 0);
+    rotate[1] = glm::dvec4(n, 0);
+    rotate[2] = glm::dvec4(z, 0);
+    return translate * rotate * glm::scale(glm::dmat4(1.0), glm::dvec3(light.size.x, 1, light.size.y));
+}
+
+int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
+    for (std::size_t i = 0; i < shapes_.size(); ++i)
+        if (shapes_[i] == shape) return int(i);
+    Prototype p = makePrototype(shape);
+    RTCScene scene = rtcNewScene(device_.get());
+    rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geometry;
+    if (p.sphere) {
+        geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto* point = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        point[0] = point[1] = point[2] = 0;
+        point[3] = p.radius;
+    } else {
+        geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE);
+        const TriangleMesh& m = p.mesh;
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                                     3 * sizeof(float), m.positions.size()));
+        for (std::size_t i = 0; i < m.positions.size(); ++i)
+            for (int c = 0; c < 3; ++c) vertices[3 * i + std::size_t(c)] = m.positions[i][c];
+        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                       3 * sizeof(unsigned), m.triangleCount()));
+        std::copy(m.indices.begin(), m.indices.end(), indices);
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    device_.check("building a shape");
+    shapes_.push_back(shape);
+    prototypes_.push_back(std::move(p));
+    prototypeScenes_.push_back(scene);
+    return int(prototypes_.size() - 1);
+}
+
+RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device) {
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        Instance instance;
+        instance.object = int(i);
+        instance.prototype = addPrototype(scene.objects[i].shape);
+        instances_.push_back(instance);
+    }
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        if (!isAreaLight(scene.lights[i])) continue;
+        Instance instance;
+        instance.areaLight = int(i);
+        instance.prototype = addPrototype(scene.lights[i].type == scene::LightType::Sphere ? unitSphere() : unitQuad());
+        instances_.push_back(instance);
+    }
+    buildSeconds_ = secondsSince(start);
+
+    top_ = rtcNewScene(device_.get());
+    rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+        RTCGeometry geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(geometry, prototypeScenes_[std::size_t(instances_[i].prototype)]);
+        rtcAttachGeometryByID(top_, geometry, unsigned(i));
+        instanceGeometries_.push_back(geometry);
+    }
+    lastTransforms_.assign(instances_.size(), glm::dmat4(0.0));
+    device_.check("building the top-level scene");
+}
+
+RenderScene::~RenderScene() {
+    for (RTCGeometry g : instanceGeometries_) rtcReleaseGeometry(g);
+    if (top_) rtcReleaseScene(top_);
+    for (RTCScene s : prototypeScenes_) rtcReleaseScene(s);
+}
+
+void RenderScene::setTransform(std::size_t index, const glm::dmat4& worldFromObject) {
+    Instance& instance = instances_[index];
+    instance.worldFromObject = glm::mat4(worldFromObject);
+    instance.objectFromWorld = glm::mat4(glm::inverse(worldFromObject));
+    const glm::dmat3 linear(worldFromObject);
+    instance.normalFromObject = glm::mat3(glm::inverseTranspose(linear));
+    instance.determinant = float(glm::determinant(linear));
+    rtcSetGeometryTransform(instanceGeometries_[index], 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &instance.worldFromObject[0][0]);
+}
+
+UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
+    UpdateStats stats;
+    const auto start = std::chrono::steady_clock::now();
+    for (std::size_t i = 0; i < instances_.size(); ++i) {
+        Instance& instance = instances_[i];
+        glm::dmat4 transform;
+        bool visible;
+        if (instance.object >= 0) {
+            const scene::ObjectState& object = frame.objects[std::size_t(instance.object)];
+            transform = object.worldFromObject;
+            visible = object.visible;
+        } else {
+            const scene::LightState& light = frame.lights[std::size_t(instance.areaLight)];
+            transform = areaLightTransform(light);
+            visible = glm::dot(light.radiance, glm::dvec3(1)) > 0;
+        }
+        // A degenerate transform would make Embree's BVH (and our inverse) meaningless: hide it
+        if (!(std::fabs(glm::determinant(glm::dmat3(transform))) > 1e-30)) visible = false;
+        const bool moved = visible && transform != lastTransforms_[i];
+        const bool toggled = visible != instance.visible || !committed_;
+        if (moved) {
+            setTransform(i, transform);
+            lastTransforms_[i] = transform;
+        }
+        if (toggled) {
+            if (visible) rtcEnableGeometry(instanceGeometries_[i]);
+            else rtcDisableGeometry(instanceGeometries_[i]);
+            instance.visible = visible;
+        }
+        if (moved || toggled) {
+            rtcCommitGeometry(instanceGeometries_[i]);
+            ++stats.changed;
+        }
+    }
+    stats.updateSeconds = secondsSince(start);
+    const auto commit = std::chrono::steady_clock::now();
+    rtcCommitScene(top_);
+    stats.commitSeconds = secondsSince(commit);
+    committed_ = true;
+    device_.check("updating the scene");
+    return stats;
+}
+
+bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    rh.ray.org_x = origin.x;
+    rh.ray.org_y = origin.y;
+    rh.ray.org_z = origin.z;
+    rh.ray.dir_x = direction.x;
+    rh.ray.dir_y = direction.y;
+    rh.ray.dir_z = direction.z;
+    rh.ray.tnear = 0;
+    rh.ray.tfar = tfar;
+    rh.ray.time = 0;
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(top_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+
+    const unsigned index = rh.hit.instID[0];
+    const Instance& instance = instances_[index];
+    const Prototype& p = prototypes_[std::size_t(instance.prototype)];
+    hit.distance = rh.ray.tfar;
+    hit.instance = index;
+    hit.primitive = rh.hit.primID;
+    hit.position = origin + direction * rh.ray.tfar;
+    glm::vec3 objectGeometric, objectShading;
+    if (p.sphere) {
+        const glm::vec3 local = glm::vec3(instance.objectFromWorld * glm::vec4(hit.position, 1.0f));
+        objectGeometric = objectShading = glm::normalize(local);
+        hit.twoSided = false;
+    } else {
+        const TriangleMesh& m = p.mesh;
+        const unsigned* tri = &m.indices[3 * std::size_t(rh.hit.primID)];
+        const glm::vec3 a = m.positions[tri[0]], b = m.positions[tri[1]], c = m.positions[tri[2]];
+        const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+        objectGeometric = glm::normalize(glm::cross(b - a, c - a));
+        objectShading = glm::normalize(w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]]);
+        // Refine the position from the barycentrics: more precise than origin + t dir far away
+        hit.position = glm::vec3(instance.worldFromObject * glm::vec4(w * a + u * b + v * c, 1.0f));
+        hit.twoSided = m.twoSided;
+    }
+    hit.objectNormal = objectGeometric;
+    hit.geometricNormal = glm::normalize(instance.normalFromObject * objectGeometric);
+    hit.shadingNormal = glm::normalize(instance.normalFromObject * objectShading);
+    if (glm::dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
+    return true;
+}
+
+bool RenderScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray;
+    ray.org_x = origin.x;
+    ray.org_y = origin.y;
+    ray.org_z = origin.z;
+    ray.dir_x = direction.x;
+    ray.dir_y = direction.y;
+    ray.dir_z = direction.z;
+    ray.tnear = 0;
+    ray.tfar = tfar;
+    ray.time = 0;
+    ray.mask = ~0u;
+    ray.id = 0;
+    ray.flags = 0;
+    rtcOccluded1(top_, &context, &ray);
+    return ray.tfar < 0;
+}
+
+}  // namespace keyray::render

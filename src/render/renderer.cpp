@@ -1,0 +1,111 @@
+#include <keyray/render/renderer.hpp>
+
+#include <keyray/render/camera.hpp>
+#include <keyray/scene/snapshot.hpp>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace keyray::render {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// A film offset in pixels from a point of [0, 1)^2: the box filter, or a Gaussian (sigma 0.5 px,
+/// truncated at 1.5 px) by importance sampling, so that every sample has weight 1.
+glm::vec2 filterOffset(scene::PixelFilter filter, glm::vec2 u) {
+    if (filter == scene::PixelFilter::Box) return u - glm::vec2(0.5f);
+    constexpr float sigma = 0.5f, radius = 1.5f;
+    const float tail = 1 - std::exp(-radius * radius / (2 * sigma * sigma));
+    const float r = sigma * std::sqrt(-2 * std::log(1 - u.x * tail));
+    const float phi = 2 * kPi * u.y;
+    return {r * std::cos(phi), r * std::sin(phi)};
+}
+
+}  // namespace
+
+Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride settings)
+    : scene_(scene),
+      settings_(settings),
+      width_(settings.width > 0 ? settings.width : scene.render.width),
+      height_(settings.height > 0 ? settings.height : scene.render.height),
+      spp_(settings.spp > 0 ? settings.spp : scene.render.spp),
+      seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
+      renderScene_(std::make_unique<RenderScene>(scene, device_)) {}
+
+Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress) {
+    // Evaluate the animation and bring Embree to this frame
+    auto start = std::chrono::steady_clock::now();
+    const scene::FrameSnapshot frame = scene::evaluate(scene_, frameNumber);
+    stats.evaluateSeconds = secondsSince(start);
+    stats.update = renderScene_->update(frame);
+
+    start = std::chrono::steady_clock::now();
+    const LightSet lights(frame, *renderScene_);
+    const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces);
+    const PinholeCamera camera(frame.camera, width_, height_);
+    const scene::PixelFilter filter = scene_.render.filter;
+    const std::uint64_t frameKey = settings_.fixedNoise ? 0 : std::uint64_t(std::llround(frameNumber * 1024.0));
+
+    Film film(width_, height_);
+    const int tilesX = (width_ + kTileSize - 1) / kTileSize, tilesY = (height_ + kTileSize - 1) / kTileSize;
+    const std::size_t tileCount = std::size_t(tilesX) * std::size_t(tilesY);
+    std::vector<RayCounts> tileRays(tileCount);
+    std::vector<std::uint64_t> tileDropped(tileCount, 0);
+    std::atomic<std::size_t> done{0};
+
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount), [&](const tbb::blocked_range<std::size_t>& range) {
+        // Denormals cost time and change nothing visible; every thread flushes them alike
+        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+        for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
+            const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
+            const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
+            RayCounts& rays = tileRays[tile];
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const std::uint64_t pixelIndex = std::uint64_t(y) * std::uint64_t(width_) + std::uint64_t(x);
+                    Pixel& pixel = film.at(x, y);
+                    Rng pixelRng(seed_, frameKey, pixelIndex, 0xffffffffull);
+                    const glm::vec2 rotation = pixelRng.uniform2();
+                    for (int s = 0; s < spp_; ++s) {
+                        Rng rng(seed_, frameKey, pixelIndex, std::uint64_t(s));
+                        const glm::vec2 offset = filterOffset(filter, r2(std::uint32_t(s), rotation));
+                        const glm::vec3 direction = camera.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
+                        FirstHit first;
+                        const glm::vec3 l = tracer.radiance(camera.origin(), direction, rng, rays, &first);
+                        if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
+                            ++tileDropped[tile];
+                            continue;
+                        }
+                        pixel.radiance += l;
+                        pixel.samples += 1;
+                        if (first.hit) {
+                            pixel.coverage += 1;
+                            pixel.depth += first.distance * glm::dot(direction, camera.forward());
+                            pixel.normal += first.normal;
+                            pixel.albedo += first.albedo;
+                        }
+                    }
+                }
+            const std::size_t finished = ++done;
+            if (progress) progress(finished, tileCount);
+        }
+    });
+    for (std::size_t t = 0; t < tileCount; ++t) {
+        stats.rays += tileRays[t];
+        stats.droppedSamples += tileDropped[t];
+    }
+    stats.renderSeconds = secondsSince(start);
+    return film;
+}
+
+}  // namespace keyray::render
