@@ -84,6 +84,11 @@ if(KEYRAY_BUILD_TESTS)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
 
+  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp)
+  target_link_libraries(test_render PRIVATE keyray GTest::gtest_main)
+  target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray_cli>")
+  gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RenderOptions {
-    std::string scene, output, frames, resolution;
+    std::string scene, output, frames, resolution, embreeIsa;
     int spp = 0, threads = 0;
     double scale = 1;
     std::int64_t seed = -1;
@@ -118,6 +118,8 @@ Command addRender(CLI::App& app) {
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
+    c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
+        ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
     return {c, [o](std::ostream& out, std::ostream& err) {
                 const scene::SceneDesc scene = scene::loadScene(o->scene);
                 const scene::RenderSettings& r = scene.render;
@@ -127,6 +129,7 @@ Command addRender(CLI::App& app) {
                 settings.seed = o->seed;
                 settings.aovs = o->aovs;
                 settings.fixedNoise = o->fixedNoise;
+                settings.embreeIsa = o->embreeIsa;
                 if (!o->resolution.empty()) parseResolution(o->resolution, settings);
                 const int baseW = settings.width ? settings.width : r.width, baseH = settings.height ? settings.height : r.height;
                 settings.width = std::max(1, int(std::lround(baseW * o->scale)));

@@ -79,9 +79,11 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
                 const glm::vec3 f = bsdf.eval(woLocal, wiLocal);
                 if (f == glm::vec3(0)) continue;
                 const glm::vec3 shadowOrigin = offset(hit.position, ng, ls.wi);
-                const float tfar = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
+                if (!finite(shadowOrigin) || !finite(ls.wi)) continue;
                 ++counts.shadow;
-                if (finite(shadowOrigin) && finite(ls.wi) && !scene_.occluded(shadowOrigin, ls.wi, tfar)) {
+                const bool visible = ls.instance >= 0 ? scene_.reaches(shadowOrigin, ls.wi, ls.distance, unsigned(ls.instance), ls.primitive)
+                                                      : !scene_.occluded(shadowOrigin, ls.wi, std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f));
+                if (visible) {
                     const float weight = ls.delta ? 1 : powerHeuristic(ls.pdf, bsdf.pdf(woLocal, wiLocal));
                     result += throughput * f * ls.radiance * (weight / ls.pdf);
                 }

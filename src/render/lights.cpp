@@ -70,10 +70,23 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
             const scene::MaterialState& m = frame.objects[std::size_t(instance.object)].material;
             if (m.type != scene::MaterialType::Emissive || !(m.intensity > 0) || glm::dot(m.color, glm::dvec3(1)) <= 0) continue;
             const Prototype& p = scene.prototype(instance.prototype);
-            e.kind = Kind::Object;
             e.radiance = glm::vec3(m.color * m.intensity);
-            e.area = p.area();
-            e.twoSided = !p.sphere && p.mesh.twoSided;
+            const glm::mat3 linear(instance.worldFromObject);
+            const float sx = glm::length(linear[0]), sy = glm::length(linear[1]), sz = glm::length(linear[2]);
+            const bool uniformScale = std::fabs(sx - sy) <= 1e-5f * sx && std::fabs(sx - sz) <= 1e-5f * sx &&
+                                      std::fabs(glm::dot(linear[0], linear[1])) <= 1e-5f * sx * sy &&
+                                      std::fabs(glm::dot(linear[0], linear[2])) <= 1e-5f * sx * sz &&
+                                      std::fabs(glm::dot(linear[1], linear[2])) <= 1e-5f * sy * sz;
+            if (p.sphere && uniformScale) {
+                // Still a sphere in the world: sample the cone it subtends, as for sphere lights
+                e.kind = Kind::Sphere;
+                e.position = glm::vec3(instance.worldFromObject[3]);
+                e.radius = p.radius * sx;
+            } else {
+                e.kind = Kind::Object;
+                e.area = p.area();
+                e.twoSided = !p.sphere && p.mesh.twoSided;
+            }
         }
         emitterOf_[i] = int(lights_.size());
         lights_.push_back(e);
@@ -98,6 +111,8 @@ float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) c
 bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
     const float select = selection();
     const Entry& e = lights_[index];
+    out.instance = e.instance;
+    out.primitive = -1;
     auto toPoint = [&](const glm::vec3& q) {
         const glm::vec3 d = q - p;
         out.distance = glm::length(d);
@@ -176,6 +191,7 @@ bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n,
                 const glm::vec3 a = m.positions[m.indices[3 * t]], v1 = m.positions[m.indices[3 * t + 1]], v2 = m.positions[m.indices[3 * t + 2]];
                 objectPoint = (1 - b.x - b.y) * a + b.x * v1 + b.y * v2;
                 objectNormal = glm::normalize(glm::cross(v1 - a, v2 - a));
+                out.primitive = int(t);  // a mesh may hide its own triangles
             }
             toPoint(glm::vec3(instance.worldFromObject * glm::vec4(objectPoint, 1)));
             const glm::vec3 worldNormal = glm::normalize(instance.normalFromObject * objectNormal);

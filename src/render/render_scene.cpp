@@ -249,6 +249,29 @@ bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
     return true;
 }
 
+bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    rh.ray.org_x = origin.x;
+    rh.ray.org_y = origin.y;
+    rh.ray.org_z = origin.z;
+    rh.ray.dir_x = direction.x;
+    rh.ray.dir_y = direction.y;
+    rh.ray.dir_z = direction.z;
+    rh.ray.tnear = 0;
+    rh.ray.tfar = distance * (1 + 1e-3f);
+    rh.ray.time = 0;
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(top_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
+    return rh.hit.instID[0] == target && (primitive < 0 || rh.hit.primID == unsigned(primitive));
+}
+
 bool RenderScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -39,6 +39,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       height_(settings.height > 0 ? settings.height : scene.render.height),
       spp_(settings.spp > 0 ? settings.spp : scene.render.spp),
       seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
+      device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
       renderScene_(std::make_unique<RenderScene>(scene, device_)) {}
 
 Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress) {

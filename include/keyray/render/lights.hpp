@@ -20,6 +20,8 @@ struct LightSample {
     glm::vec3 radiance{0}; ///< arriving radiance (delta lights: irradiance-like term incl. 1/d^2)
     float pdf = 0;         ///< solid angle, selection included; for delta lights the selection only
     bool delta = false;
+    int instance = -1;     ///< the emitter instance sampled (area lights, emissive objects), else -1
+    int primitive = -1;    ///< the triangle sampled on an emissive mesh, else -1 (any part of the instance)
 };
 
 class LightSet {

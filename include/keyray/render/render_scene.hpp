@@ -82,6 +82,12 @@ public:
     bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit) const;
     /// Any hit for t in (0, tfar).
     bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const;
+    /// Whether a point on instance \p target at distance \p distance along direction is seen from origin:
+    /// nothing else lies in front of it. The target itself never occludes, so no margin has to absorb the
+    /// float error of its intersection (which near a sphere's silhouette exceeds any fixed epsilon).
+    /// With \p primitive >= 0 only that triangle of the target counts as the target (a mesh can hide
+    /// its own triangles); with -1 any part of it does (spheres and quads are convex).
+    bool reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const;
 
     const std::vector<Instance>& instances() const { return instances_; }
     const Prototype& prototype(int index) const { return prototypes_[std::size_t(index)]; }

@@ -19,6 +19,9 @@ struct RenderSettingsOverride {
     std::int64_t seed = -1;     ///< -1: the scene's
     bool fixedNoise = false;    ///< the same noise pattern every frame (A/B comparisons)
     bool aovs = false;
+    /// Embree's instruction set ("sse4.2", "avx2", "avx512"; empty: the best the processor has). The
+    /// golden tests pin it: different ISAs hit slightly different triangles at edges.
+    std::string embreeIsa;
 };
 
 struct FrameStats {
@@ -51,7 +54,7 @@ private:
     RenderSettingsOverride settings_;
     int width_, height_, spp_;
     std::uint64_t seed_;
-    EmbreeDevice device_;
+    EmbreeDevice device_;  // after settings_: built from its ISA
     std::unique_ptr<RenderScene> renderScene_;
 };
 

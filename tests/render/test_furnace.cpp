@@ -1,0 +1,209 @@
+// Scenes with a known answer: the renderer's mean radiance against closed forms.
+
+#include <keyray/render/renderer.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace keyray::render {
+namespace {
+
+using scene::SceneDesc;
+
+/// A camera at (0, 0, -4) looking at the origin, small odd-sized image so that the centre pixel is on axis.
+SceneDesc baseScene(int size = 33) {
+    SceneDesc s;
+    s.render.width = s.render.height = size;
+    s.render.spp = 64;
+    s.render.filter = scene::PixelFilter::Box;
+    s.camera.position = scene::Vec3Channel(glm::dvec3(0, 0, -4));
+    s.camera.fov = scene::ScalarChannel(30.0);
+    return s;
+}
+
+glm::dvec3 meanOver(const Film& film, int x0, int y0, int x1, int y1) {
+    glm::dvec3 sum(0);
+    int n = 0;
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x, ++n) sum += glm::dvec3(film.at(x, y).radiance / film.at(x, y).samples);
+    return sum / double(n);
+}
+
+Film renderOnce(const SceneDesc& s, FrameStats* statsOut = nullptr) {
+    Renderer renderer(s, {});
+    FrameStats stats;
+    Film film = renderer.render(1, stats);
+    if (statsOut) *statsOut = stats;
+    return film;
+}
+
+TEST(Furnace, DiffuseSphereInUniformEnvironmentReflectsAlbedoTimesEnvironment) {
+    // A convex diffuse surface sees only the environment: L = albedo * L_env, at every bounce depth
+    SceneDesc s = baseScene();
+    s.render.maxBounces = 8;
+    s.environment.color = scene::ColorChannel(glm::dvec3(1.0, 0.5, 0.25));
+    scene::ObjectDesc ball;
+    ball.shape.radius = 1;
+    ball.material.color = scene::ColorChannel(glm::dvec3(0.8, 0.6, 0.4));
+    s.objects.push_back(ball);
+    const Film film = renderOnce(s);
+    const glm::dvec3 centre = meanOver(film, 12, 12, 20, 20);
+    EXPECT_NEAR(centre.r, 0.8, 1e-4);
+    EXPECT_NEAR(centre.g, 0.3, 1e-4);
+    EXPECT_NEAR(centre.b, 0.1, 1e-4);
+    const glm::dvec3 corner = meanOver(film, 0, 0, 2, 2);  // the environment itself
+    EXPECT_NEAR(corner.r, 1.0, 1e-6);
+}
+
+TEST(Furnace, DiffusePlaneInUniformEnvironment) {
+    // A large diffuse plane filling the view: its front sees the environment over its whole hemisphere
+    // and reflects albedo * L_env (two-sided shading: the side facing the camera is the lit one)
+    SceneDesc s = baseScene();
+    s.render.maxBounces = 4;
+    s.environment.color = scene::ColorChannel(glm::dvec3(2.0));
+    scene::ObjectDesc plane;
+    plane.shape.type = scene::ShapeType::Plane;
+    plane.shape.size = glm::dvec3(100, 1, 100);
+    plane.rotation = scene::Vec3Channel(glm::dvec3(-90, 0, 0));  // facing the camera
+    plane.material.color = scene::ColorChannel(glm::dvec3(0.5));
+    s.objects.push_back(plane);
+    const glm::dvec3 mean = meanOver(renderOnce(s), 0, 0, 32, 32);
+    EXPECT_NEAR(mean.r, 1.0, 1e-4);
+}
+
+TEST(Furnace, DiffusePlaneUnderAPointLight) {
+    // Radiance = albedo / pi * I / h^2 straight below a point light of intensity I at height h
+    SceneDesc s = baseScene();
+    s.render.maxBounces = 0;
+    s.camera.position = scene::Vec3Channel(glm::dvec3(0, 3, -4));
+    scene::ObjectDesc plane;
+    plane.shape.type = scene::ShapeType::Plane;
+    plane.material.color = scene::ColorChannel(glm::dvec3(0.5));
+    s.objects.push_back(plane);
+    scene::LightDesc light;
+    light.type = scene::LightType::Point;
+    light.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    light.intensity = scene::ScalarChannel(40.0);
+    s.lights.push_back(light);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / (0.5 / M_PI * 40 / 4), 1.0, 2e-3);
+}
+
+/// Radiance of a diffuse plane point below a sphere emitter of radiance L, radius R, centre at height
+/// d on the normal: E = pi L (R/d)^2, so L_out = albedo L (R/d)^2. Used for area lights and for
+/// emissive objects, which are sampled by different strategies.
+double sphereEmitterAnswer(double albedo, double radiance, double radius, double height) {
+    return albedo * radiance * (radius / height) * (radius / height);
+}
+
+/// Irradiance below the centre of a square emitter of side a and radiance L at height h, parallel to
+/// the receiver: four quarter rectangles x by x (x = a / 2h), each with the form factor
+/// F = 1/(2 pi) * 2 x/sqrt(1+x^2) atan(x/sqrt(1+x^2)); E = pi L sum F.
+double quadIrradiance(double a, double h, double radiance) {
+    const double x = a / (2 * h), s = x / std::sqrt(1 + x * x);
+    const double quarter = (1 / (2 * M_PI)) * 2 * s * std::atan(s);
+    return M_PI * radiance * 4 * quarter;
+}
+
+SceneDesc planeUnder(double albedo) {
+    SceneDesc s = baseScene();
+    s.render.maxBounces = 0;
+    s.render.spp = 256;
+    s.camera.position = scene::Vec3Channel(glm::dvec3(0, 1, -4));
+    scene::ObjectDesc plane;
+    plane.shape.type = scene::ShapeType::Plane;
+    plane.shape.size = glm::dvec3(100, 1, 100);
+    plane.material.color = scene::ColorChannel(glm::dvec3(albedo));
+    s.objects.push_back(plane);
+    return s;
+}
+
+TEST(Furnace, SphereAreaLightWithMis) {
+    SceneDesc s = planeUnder(0.5);
+    scene::LightDesc light;
+    light.type = scene::LightType::Sphere;
+    light.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    light.radius = 0.5;
+    light.intensity = scene::ScalarChannel(10.0);
+    s.lights.push_back(light);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / sphereEmitterAnswer(0.5, 10, 0.5, 2), 1.0, 0.01);
+}
+
+TEST(Furnace, EmissiveScaledSphere) {
+    // An emissive unit sphere scaled by 0.5 is still a sphere: sampled by the cone it subtends
+    SceneDesc s = planeUnder(0.5);
+    scene::ObjectDesc bulb;
+    bulb.shape.radius = 1;
+    bulb.scale = scene::Vec3Channel(glm::dvec3(0.5));
+    bulb.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    bulb.material.type = scene::MaterialType::Emissive;
+    bulb.material.color = scene::ColorChannel(glm::dvec3(1));
+    bulb.material.intensity = scene::ScalarChannel(10.0);
+    s.objects.push_back(bulb);
+    s.render.spp = 1024;
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / sphereEmitterAnswer(0.5, 10, 0.5, 2), 1.0, 0.02);
+}
+
+TEST(Furnace, QuadAreaLightWithMis) {
+    // A square quad light of side a at height h, facing down, above the plane point (quadIrradiance)
+    const double a = 1, h = 2, radiance = 10, albedo = 0.5;
+    SceneDesc s = planeUnder(albedo);
+    scene::LightDesc light;
+    light.type = scene::LightType::Quad;
+    light.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
+    light.direction = scene::Vec3Channel(glm::dvec3(0, -1, 0));
+    light.size = glm::dvec2(a, a);
+    light.intensity = scene::ScalarChannel(radiance);
+    s.lights.push_back(light);
+    const double expected = albedo / M_PI * quadIrradiance(a, h, radiance);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / expected, 1.0, 0.01);
+}
+
+TEST(Furnace, EmissiveQuadUnderNonUniformScaleIsSampledWithItsAreaJacobian) {
+    // A quad object of size 2 x 0.5 scaled by (0.5, 3, 2) is a 1 x 1 emitter: light sampling picks
+    // points in object space and must carry the transform's area scale (det M |M^-T n| = 3 * 1/3 = 1
+    // here, though the determinant alone is 3) into its density to match the closed form
+    const double h = 2, radiance = 10, albedo = 0.5;
+    SceneDesc s = planeUnder(albedo);
+    scene::ObjectDesc panel;
+    panel.shape.type = scene::ShapeType::Quad;
+    panel.shape.size = glm::dvec3(2, 1, 0.5);
+    panel.scale = scene::Vec3Channel(glm::dvec3(0.5, 3, 2));
+    panel.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
+    panel.material.type = scene::MaterialType::Emissive;
+    panel.material.color = scene::ColorChannel(glm::dvec3(1));
+    panel.material.intensity = scene::ScalarChannel(radiance);
+    s.objects.push_back(panel);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / (albedo / M_PI * quadIrradiance(1, h, radiance)), 1.0, 0.01);
+}
+
+TEST(PathTracer, NonFiniteRaysNeverReachEmbree) {
+    // Debian's Embree aborts on a NaN ray: the tracer returns NaN (for the film to drop and count)
+    // without tracing anything
+    SceneDesc s = baseScene(8);
+    s.objects.push_back(scene::ObjectDesc{});
+    EmbreeDevice device;
+    RenderScene renderScene(s, device);
+    const scene::FrameSnapshot frame = scene::evaluate(s, 1);
+    renderScene.update(frame);
+    const LightSet lights(frame, renderScene);
+    const PathTracer tracer(renderScene, lights, frame, 4);
+    Rng rng(0, 0, 0, 0);
+    RayCounts counts;
+    const float nan = std::nanf("");
+    EXPECT_TRUE(std::isnan(tracer.radiance({nan, 0, 0}, {0, 0, 1}, rng, counts, nullptr).x));
+    EXPECT_TRUE(std::isnan(tracer.radiance({0, 0, -4}, {0, nan, 1}, rng, counts, nullptr).x));
+    EXPECT_TRUE(std::isnan(tracer.radiance({0, 0, -4}, {0, 0, INFINITY}, rng, counts, nullptr).x));
+    EXPECT_EQ(counts.total(), 0u);
+    // and a finite ray is traced
+    EXPECT_FALSE(std::isnan(tracer.radiance({0, 0, -4}, {0, 0, 1}, rng, counts, nullptr).x));
+    EXPECT_EQ(counts.camera, 1u);
+}
+
+}  // namespace
+}  // namespace keyray::render
