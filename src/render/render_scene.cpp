@@ -112,6 +112,7 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
 RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        if (scene.objects[i].shape.type == scene::ShapeType::Empty) continue;  // a transform only
         Instance instance;
         instance.object = int(i);
         instance.prototype = addPrototype(scene.objects[i].shape);

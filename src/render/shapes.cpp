@@ -115,9 +115,10 @@ Prototype makePrototype(const scene::ShapeDesc& shape) {
             p.mesh.twoSided = true;
             break;
         case scene::ShapeType::Cylinder: p.mesh = cylinder(float(shape.radius), float(shape.height)); break;
+        case scene::ShapeType::Empty:
         case scene::ShapeType::Mesh:
         case scene::ShapeType::BezierPatches:
-            throw Error(ErrorKind::Internal, "mesh shapes are loaded by the model loaders, not built in");
+            throw Error(ErrorKind::Internal, "not a built-in shape");
     }
     computeAreas(p);
     return p;

@@ -554,6 +554,7 @@ ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) 
             positiveSize(2);
             break;
         case ShapeType::Quad: positiveSize(2); break;
+        case ShapeType::Empty:
         case ShapeType::Mesh:
         case ShapeType::BezierPatches: break;
     }
@@ -645,7 +646,8 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     ObjectDesc o;
     o.name = "object" + std::to_string(index);
     if (const Node* n = map.get("name")) o.name = text(L, *n, map.path("name"));
-    o.shape = readShape(L, map.require("shape"), map.path("shape"));
+    if (const Node* n = map.get("shape")) o.shape = readShape(L, *n, map.path("shape"));
+    else o.shape.type = ShapeType::Empty;  // a transform only: a pivot for children
     if (const Node* n = map.get("material")) {
         if (n->kind == Kind::Map) {
             o.material = readMaterial(L, *n, map.path("material"), o.name);
@@ -676,9 +678,10 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     });
     optionalChannel(L, map, "visible", [&](const Node& n, const std::string& p) {
         o.visible = channel<double>(L, n, p, visibility, anim::Interpolation::Step);
-        for (const auto& key : o.visible.keys())
-            if (key.interpolation.value_or(o.visible.options().interpolation) != anim::Interpolation::Step)
-                L.fail(n, p, "visibility switches at keys: only step interpolation is allowed");
+        if (o.visible.keys().size() > 1)
+            for (const auto& key : o.visible.keys())
+                if (key.interpolation.value_or(o.visible.options().interpolation) != anim::Interpolation::Step)
+                    L.fail(n, p, "visibility switches at keys: only step interpolation is allowed");
     });
     if (const Node* n = map.get("parent")) parent = PendingName{n, map.path("parent"), text(L, *n, map.path("parent"))};
     map.finish();

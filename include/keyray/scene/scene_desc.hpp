@@ -53,9 +53,10 @@ struct CameraDesc {
     ScalarChannel fov{40.0};  ///< vertical field of view, degrees
 };
 
-enum class ShapeType { Sphere, Box, Plane, Quad, Disk, Cylinder, Mesh, BezierPatches };
+enum class ShapeType { Empty, Sphere, Box, Plane, Quad, Disk, Cylinder, Mesh, BezierPatches };
 
-/// A shape in its own object space. Shapes are not animated; objects move, turn and scale them.
+/// A shape in its own object space. Shapes are not animated; objects move, turn and scale them. An
+/// Empty is no shape at all: the object is only a transform, a pivot for its children.
 struct ShapeDesc {
     ShapeType type = ShapeType::Sphere;
     double radius = 0.5;            ///< sphere, disk, cylinder
