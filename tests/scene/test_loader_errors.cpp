@@ -71,7 +71,7 @@ const BadScene kBadScenes[] = {
      "scene.yaml:3:43: objects[0].parent: the parent hierarchy has a cycle: a -> a"},
     {"DuplicateObjectName", "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}}\n  - {name: a, shape: {type: box}}\n",
      "scene.yaml:4:5: objects[1]: duplicate name 'a' (also objects[0])"},
-    {"MissingShapeType", "keyray: 1\nobjects:\n  - {name: a, shape: {radius: 1}}\n", "scene.yaml:3:19: objects[0].shape: missing required key 'type'"},
+    {"MissingShapeType", "keyray: 1\nobjects:\n  - {name: a, shape: {radius: 1}}\n", "scene.yaml:3:22: objects[0].shape: missing required key 'type'"},
     {"UnknownShape", "keyray: 1\nobjects:\n  - {name: a, shape: {type: sphear}}\n",
      "scene.yaml:3:29: objects[0].shape.type: unknown shape type 'sphear' (did you mean 'sphere'?); expected one of "
      "sphere, box, plane, quad, disk, cylinder"},
@@ -96,7 +96,7 @@ const BadScene kBadScenes[] = {
      "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}, rotation: [0, 0, 0], orientation: [1, 0, 0, 0]}\n",
      "scene.yaml:3:69: objects[0]: give either 'rotation' (Euler degrees) or 'orientation' (quaternion), not both"},
     {"VisibilityInterpolation",
-     "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}, visible: {interpolation: linear, keys: [[1, true]]}}\n",
+     "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}, visible: {interpolation: linear, keys: [[1, true], [5, false]]}}\n",
      "scene.yaml:3:44: objects[0].visible: visibility switches at keys: only step interpolation is allowed"},
     {"LastFrameBeforeFirst", "keyray: 1\nrender: {frames: [10, 5]}\n",
      "scene.yaml:2:23: render.frames[1]: the last frame 5 is before the first 10"},
