@@ -23,7 +23,8 @@ glm::vec3 offset(const glm::vec3& p, const glm::vec3& n, const glm::vec3& w) {
 
 }  // namespace
 
-glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first) const {
+glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
+                               const PrimaryHit* primary) const {
     const glm::vec3 nan(std::numeric_limits<float>::quiet_NaN());
     glm::vec3 result(0), throughput(1);
     bool specularBounce = true;  // the camera ray counts as specular: emitters seen directly get full weight
@@ -33,7 +34,13 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
     for (int depth = 0;; ++depth) {
         if (!finite(origin) || !finite(direction)) return nan;  // never let NaN reach Embree
         SurfaceHit hit;
-        const bool found = scene_.intersect(origin, direction, kInfinity, hit);
+        bool found;
+        if (depth == 0 && primary) {
+            found = primary->found;
+            if (found) hit = primary->hit;
+        } else {
+            found = scene_.intersect(origin, direction, kInfinity, hit, depth == 0);
+        }
         (depth == 0 ? counts.camera : counts.bounce) += 1;
 
         if (!found) {

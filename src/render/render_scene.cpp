@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace keyray::render {
 namespace {
@@ -199,9 +200,10 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
     return stats;
 }
 
-bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit) const {
+bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit rh;
     rh.ray.org_x = origin.x;
     rh.ray.org_y = origin.y;
@@ -220,34 +222,67 @@ bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
     rtcIntersect1(top_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
-    const unsigned index = rh.hit.instID[0];
-    const Instance& instance = instances_[index];
+    completeHit(origin, direction, rh.ray.tfar, rh.hit.instID[0], rh.hit.primID, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z},
+                rh.hit.u, rh.hit.v, hit);
+    return true;
+}
+
+void RenderScene::intersect8(const glm::vec3 origins[8], const glm::vec3 directions[8], const int valid[8], SurfaceHit hits[8],
+                             bool found[8]) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) RTCRayHit8 rh;
+    alignas(32) int mask[8];
+    for (int k = 0; k < 8; ++k) {
+        mask[k] = valid[k] ? -1 : 0;
+        rh.ray.org_x[k] = origins[k].x;
+        rh.ray.org_y[k] = origins[k].y;
+        rh.ray.org_z[k] = origins[k].z;
+        rh.ray.dir_x[k] = directions[k].x;
+        rh.ray.dir_y[k] = directions[k].y;
+        rh.ray.dir_z[k] = directions[k].z;
+        rh.ray.tnear[k] = 0;
+        rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
+        rh.ray.time[k] = 0;
+        rh.ray.mask[k] = ~0u;
+        rh.ray.id[k] = unsigned(k);
+        rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(mask, top_, &context, &rh);
+    for (int k = 0; k < 8; ++k) {
+        found[k] = valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+        if (found[k])
+            completeHit(origins[k], directions[k], rh.ray.tfar[k], rh.hit.instID[0][k], rh.hit.primID[k],
+                        {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.u[k], rh.hit.v[k], hits[k]);
+    }
+}
+
+void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instanceIndex,
+                              unsigned primitive, glm::vec3 ng, float u, float v, SurfaceHit& hit) const {
+    const Instance& instance = instances_[instanceIndex];
     const Prototype& p = prototypes_[std::size_t(instance.prototype)];
-    hit.distance = rh.ray.tfar;
-    hit.instance = index;
-    hit.primitive = rh.hit.primID;
-    hit.position = origin + direction * rh.ray.tfar;
-    glm::vec3 objectGeometric, objectShading;
-    if (p.sphere) {
-        const glm::vec3 local = glm::vec3(instance.objectFromWorld * glm::vec4(hit.position, 1.0f));
-        objectGeometric = objectShading = glm::normalize(local);
-        hit.twoSided = false;
-    } else {
+    hit.distance = t;
+    hit.instance = instanceIndex;
+    hit.primitive = primitive;
+    hit.position = origin + direction * t;
+    // Embree's geometric normal of an instanced hit is in the instance's object space, unnormalised
+    const glm::vec3 objectGeometric = glm::normalize(ng);
+    glm::vec3 objectShading = objectGeometric;
+    hit.twoSided = false;
+    if (!p.sphere) {
         const TriangleMesh& m = p.mesh;
-        const unsigned* tri = &m.indices[3 * std::size_t(rh.hit.primID)];
-        const glm::vec3 a = m.positions[tri[0]], b = m.positions[tri[1]], c = m.positions[tri[2]];
-        const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
-        objectGeometric = glm::normalize(glm::cross(b - a, c - a));
+        const unsigned* tri = &m.indices[3 * std::size_t(primitive)];
+        const float w = 1 - u - v;
         objectShading = glm::normalize(w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]]);
-        // Refine the position from the barycentrics: more precise than origin + t dir far away
-        hit.position = glm::vec3(instance.worldFromObject * glm::vec4(w * a + u * b + v * c, 1.0f));
         hit.twoSided = m.twoSided;
     }
     hit.objectNormal = objectGeometric;
     hit.geometricNormal = glm::normalize(instance.normalFromObject * objectGeometric);
     hit.shadingNormal = glm::normalize(instance.normalFromObject * objectShading);
     if (glm::dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
-    return true;
 }
 
 bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const {

@@ -71,29 +71,54 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
             const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
             const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
             RayCounts& rays = tileRays[tile];
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    const std::uint64_t pixelIndex = std::uint64_t(y) * std::uint64_t(width_) + std::uint64_t(x);
-                    Pixel& pixel = film.at(x, y);
-                    Rng pixelRng(seed_, frameKey, pixelIndex, 0xffffffffull);
-                    const glm::vec2 rotation = pixelRng.uniform2();
+            // Camera rays in packets of 4 x 2 pixels, one sample each; the paths go on one by one
+            for (int by = y0; by < y1; by += 2)
+                for (int bx = x0; bx < x1; bx += 4) {
+                    std::uint64_t pixelIndex[8];
+                    glm::vec2 rotation[8];
+                    int valid[8];
+                    for (int k = 0; k < 8; ++k) {
+                        const int x = bx + (k & 3), y = by + (k >> 2);
+                        valid[k] = x < x1 && y < y1;
+                        pixelIndex[k] = std::uint64_t(y) * std::uint64_t(width_) + std::uint64_t(x);
+                        if (valid[k]) rotation[k] = Rng(seed_, frameKey, pixelIndex[k], 0xffffffffull).uniform2();
+                    }
                     for (int s = 0; s < spp_; ++s) {
-                        Rng rng(seed_, frameKey, pixelIndex, std::uint64_t(s));
-                        const glm::vec2 offset = filterOffset(filter, r2(std::uint32_t(s), rotation));
-                        const glm::vec3 direction = camera.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
-                        FirstHit first;
-                        const glm::vec3 l = tracer.radiance(camera.origin(), direction, rng, rays, &first);
-                        if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
-                            ++tileDropped[tile];
-                            continue;
+                        glm::vec3 origins[8], directions[8];
+                        int traced[8];
+                        for (int k = 0; k < 8; ++k) {
+                            origins[k] = camera.origin();
+                            traced[k] = 0;
+                            if (!valid[k]) continue;
+                            const glm::vec2 offset = filterOffset(filter, r2(std::uint32_t(s), rotation[k]));
+                            directions[k] = camera.direction(float(bx + (k & 3)) + 0.5f + offset.x, float(by + (k >> 2)) + 0.5f + offset.y);
+                            // never let NaN reach Embree: a non-finite lane is left to the tracer, which drops it
+                            traced[k] = std::isfinite(directions[k].x + directions[k].y + directions[k].z + origins[k].x + origins[k].y + origins[k].z);
                         }
-                        pixel.radiance += l;
-                        pixel.samples += 1;
-                        if (first.hit) {
-                            pixel.coverage += 1;
-                            pixel.depth += first.distance * glm::dot(direction, camera.forward());
-                            pixel.normal += first.normal;
-                            pixel.albedo += first.albedo;
+                        PrimaryHit primary[8];
+                        SurfaceHit hits[8];
+                        bool found[8];
+                        renderScene_->intersect8(origins, directions, traced, hits, found);
+                        for (int k = 0; k < 8; ++k) {
+                            if (!valid[k]) continue;
+                            primary[k].found = found[k];
+                            if (found[k]) primary[k].hit = hits[k];
+                            Rng rng(seed_, frameKey, pixelIndex[k], std::uint64_t(s));
+                            FirstHit first;
+                            const glm::vec3 l = tracer.radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr);
+                            if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
+                                ++tileDropped[tile];
+                                continue;
+                            }
+                            Pixel& pixel = film.at(bx + (k & 3), by + (k >> 2));
+                            pixel.radiance += l;
+                            pixel.samples += 1;
+                            if (first.hit) {
+                                pixel.coverage += 1;
+                                pixel.depth += first.distance * glm::dot(directions[k], camera.forward());
+                                pixel.normal += first.normal;
+                                pixel.albedo += first.albedo;
+                            }
                         }
                     }
                 }

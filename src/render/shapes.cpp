@@ -115,10 +115,33 @@ Prototype makePrototype(const scene::ShapeDesc& shape) {
             p.mesh.twoSided = true;
             break;
         case scene::ShapeType::Cylinder: p.mesh = cylinder(float(shape.radius), float(shape.height)); break;
-        case scene::ShapeType::Empty:
         case scene::ShapeType::Mesh:
-        case scene::ShapeType::BezierPatches:
-            throw Error(ErrorKind::Internal, "not a built-in shape");
+        case scene::ShapeType::BezierPatches: {
+            if (!shape.mesh) throw Error(ErrorKind::Internal, "a mesh shape without loaded triangles");
+            const scene::MeshData& data = *shape.mesh;
+            p.mesh.positions = data.positions;
+            p.mesh.indices = data.indices;
+            p.mesh.twoSided = data.twoSided;
+            if (data.normals.size() == data.positions.size()) {
+                p.mesh.normals = data.normals;
+            } else {
+                // No normals given: flat shading, faithful to the file; each corner gets its own vertex
+                p.mesh.positions.clear();
+                p.mesh.indices.clear();
+                for (std::size_t t = 0; t < data.triangleCount(); ++t) {
+                    const glm::vec3 a = data.positions[data.indices[3 * t]], b = data.positions[data.indices[3 * t + 1]],
+                                    c = data.positions[data.indices[3 * t + 2]];
+                    const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
+                    for (const glm::vec3& v : {a, b, c}) {
+                        p.mesh.indices.push_back(unsigned(p.mesh.positions.size()));
+                        p.mesh.positions.push_back(v);
+                        p.mesh.normals.push_back(n);
+                    }
+                }
+            }
+            break;
+        }
+        case scene::ShapeType::Empty: throw Error(ErrorKind::Internal, "an empty has no shape");
     }
     computeAreas(p);
     return p;

@@ -31,14 +31,22 @@ struct FirstHit {
     glm::vec3 albedo{0};
 };
 
+/// A camera ray's first hit, traced already (in a packet).
+struct PrimaryHit {
+    bool found = false;
+    SurfaceHit hit;
+};
+
 class PathTracer {
 public:
     PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces)
         : scene_(scene), lights_(lights), frame_(frame), maxBounces_(maxBounces) {}
 
     /// Radiance arriving at origin from direction (unit). Rays of non-finite origin or direction are
-    /// never traced: the result is then NaN, for the caller to drop.
-    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first) const;
+    /// never traced: the result is then NaN, for the caller to drop. With \p primary, the first hit
+    /// (of a camera ray) is taken from it instead of being traced.
+    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
+                       const PrimaryHit* primary = nullptr) const;
 
 private:
     const RenderScene& scene_;

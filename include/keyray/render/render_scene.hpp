@@ -78,8 +78,13 @@ public:
     /// Brings the instances to \p frame and recommits the top level.
     UpdateStats update(const scene::FrameSnapshot& frame);
 
-    /// Closest hit along origin + t dir for t in (0, tfar); direction need not be unit.
-    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit) const;
+    /// Closest hit along origin + t dir for t in (0, tfar); direction need not be unit. \p coherent tells
+    /// Embree the ray is one of a coherent set (camera rays).
+    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent = false) const;
+    /// Eight rays at once (a coherent packet: camera rays of a 4 x 2 pixel block). Lanes with
+    /// valid[i] == 0 are not traced. found[i] tells whether hits[i] was filled.
+    void intersect8(const glm::vec3 origins[8], const glm::vec3 directions[8], const int valid[8], SurfaceHit hits[8],
+                    bool found[8]) const;
     /// Any hit for t in (0, tfar).
     bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const;
     /// Whether a point on instance \p target at distance \p distance along direction is seen from origin:
@@ -97,6 +102,9 @@ public:
 
 private:
     int addPrototype(const scene::ShapeDesc& shape);
+    /// Fills \p hit from Embree's answer for a ray that hit.
+    void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
+                     glm::vec3 ng, float u, float v, SurfaceHit& hit) const;
     void setTransform(std::size_t index, const glm::dmat4& worldFromObject);
 
     EmbreeDevice& device_;

@@ -6,7 +6,10 @@
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
 
+#include <glm/vec3.hpp>
+
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +56,16 @@ struct CameraDesc {
     ScalarChannel fov{40.0};  ///< vertical field of view, degrees
 };
 
+/// Triangles of a mesh shape in object space, checked when loaded (indices in range, numbers finite, no
+/// degenerate triangles). Shared by every object that uses the same file.
+struct MeshData {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  ///< per vertex, unit; empty: flat shading
+    std::vector<unsigned> indices;   ///< three per triangle
+    bool twoSided = false;           ///< an open surface, shaded from both sides
+    std::size_t triangleCount() const { return indices.size() / 3; }
+};
+
 enum class ShapeType { Empty, Sphere, Box, Plane, Quad, Disk, Cylinder, Mesh, BezierPatches };
 
 /// A shape in its own object space. Shapes are not animated; objects move, turn and scale them. An
@@ -64,10 +77,11 @@ struct ShapeDesc {
     double height = 1;              ///< cylinder, along y, centred on the origin
     std::string file;               ///< mesh, bezier_patches: resolved path
     int tessellation = 16;          ///< bezier_patches: quads per patch side
+    std::shared_ptr<const MeshData> mesh;  ///< mesh, bezier_patches: the triangles
 
     bool operator==(const ShapeDesc& o) const {
         return type == o.type && radius == o.radius && size == o.size && height == o.height && file == o.file &&
-               tessellation == o.tessellation;
+               tessellation == o.tessellation && mesh == o.mesh;
     }
 };
 
