@@ -70,7 +70,9 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
         for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
             const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
             const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
-            RayCounts& rays = tileRays[tile];
+            // Counted locally: neighbouring tiles' counters share cache lines across threads
+            RayCounts rays;
+            std::uint64_t dropped = 0;
             // Camera rays in packets of 4 x 2 pixels, one sample each; the paths go on one by one
             for (int by = y0; by < y1; by += 2)
                 for (int bx = x0; bx < x1; bx += 4) {
@@ -107,7 +109,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                             FirstHit first;
                             const glm::vec3 l = tracer.radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr);
                             if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
-                                ++tileDropped[tile];
+                                ++dropped;
                                 continue;
                             }
                             Pixel& pixel = film.at(bx + (k & 3), by + (k >> 2));
@@ -122,6 +124,8 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                         }
                     }
                 }
+            tileRays[tile] = rays;
+            tileDropped[tile] = dropped;
             const std::size_t finished = ++done;
             if (progress) progress(finished, tileCount);
         }
