@@ -20,13 +20,14 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/keyray spline-demo
+	$(BUILD)/keyray render scenes/showcase.yaml
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD)/bench_spline --benchmark_filter='/10000$$'
+	scripts/bench-renderer.sh
 
 clean:
 	rm -rf $(BUILD)
