@@ -42,6 +42,8 @@ add_library(keyray STATIC
   src/io/image_file.cpp
   src/io/plot.cpp
   src/io/sequence.cpp
+  src/io/compare.cpp
+  src/io/flip.cpp
   src/render/shapes.cpp
   src/render/render_scene.cpp
   src/render/bsdf.cpp
@@ -53,6 +55,7 @@ add_library(keyray STATIC
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
   src/cli/render_command.cpp
+  src/cli/compare_command.cpp
 )
 target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb)
@@ -88,6 +91,10 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_render PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray_cli>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
+
+  add_executable(test_io tests/io/test_compare.cpp)
+  target_link_libraries(test_io PRIVATE keyray GTest::gtest_main)
+  gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)

@@ -33,6 +33,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
     const std::vector<Command> commands{
         addRender(app),
+        addCompare(app),
         addValidate(app),
         addEval(app),
         addPlot(app),

@@ -17,6 +17,8 @@ struct Command {
     Action action;
 };
 
+/// Adds `keyray compare`.
+Command addCompare(CLI::App& app);
 /// Adds `keyray render`.
 Command addRender(CLI::App& app);
 /// Adds `keyray spline-demo`.

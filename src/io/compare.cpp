@@ -1,0 +1,128 @@
+#include <keyray/io/compare.hpp>
+#include <keyray/io/flip.hpp>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace keyray::io {
+namespace {
+
+namespace IBA = OIIO::ImageBufAlgo;
+
+std::size_t countNonFinite(const OIIO::ImageBuf& image) {
+    std::size_t count = 0;
+    const int channels = image.nchannels();
+    for (OIIO::ImageBuf::ConstIterator<float> p(image); !p.done(); ++p) {
+        bool bad = false;
+        for (int c = 0; c < channels; ++c) bad |= !std::isfinite(p[c]);
+        count += bad;
+    }
+    return count;
+}
+
+bool isLinear(const OIIO::ImageBuf& image) {
+    const OIIO::TypeDesc format = image.spec().format;
+    return format == OIIO::TypeDesc::HALF || format == OIIO::TypeDesc::FLOAT || format == OIIO::TypeDesc::DOUBLE;
+}
+
+}  // namespace
+
+const char* toString(Verdict verdict) {
+    switch (verdict) {
+        case Verdict::Pass: return "PASS";
+        case Verdict::Warn: return "WARN";
+        case Verdict::Fail: return "FAIL";
+    }
+    return "?";
+}
+
+ComparisonResult compareImages(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference, const Thresholds& t, bool flip) {
+    ComparisonResult r;
+    const OIIO::ImageSpec &a = test.spec(), &b = reference.spec();
+    if (a.width != b.width || a.height != b.height || a.nchannels != b.nchannels) {
+        r.verdict = Verdict::Fail;
+        r.problem = "size mismatch: " + std::to_string(a.width) + "x" + std::to_string(a.height) + "x" + std::to_string(a.nchannels) +
+                    " against " + std::to_string(b.width) + "x" + std::to_string(b.height) + "x" + std::to_string(b.nchannels);
+        return r;
+    }
+    r.pixels = std::size_t(a.width) * std::size_t(a.height);
+    r.nonFiniteTest = countNonFinite(test);
+    r.nonFiniteReference = countNonFinite(reference);
+
+    const double warn = t.warn >= 0 ? t.warn : t.fail;
+    const double warnPercent = t.warnPercent >= 0 ? t.warnPercent : (t.warn >= 0 ? 0 : t.failPercent);
+    // Per pixel: fails when any channel does (idiff counts pixels, not channel values)
+    const int channels = a.nchannels;
+    double sum = 0, sum2 = 0;
+    OIIO::ImageBuf::ConstIterator<float> p(test), q(reference);
+    for (; !p.done(); ++p, ++q) {
+        bool failed = false, warned = false;
+        for (int c = 0; c < channels; ++c) {
+            const double x = p[c], y = q[c];
+            if (!std::isfinite(x) || !std::isfinite(y)) continue;  // counted above, always a failure
+            const double d = std::fabs(x - y), relative = d / std::max(1e-30, (std::fabs(x) + std::fabs(y)) / 2);
+            sum += d;
+            sum2 += d * d;
+            if (d > r.maxError) {
+                r.maxError = d;
+                r.maxX = p.x();
+                r.maxY = p.y();
+                r.maxChannel = c < int(a.channelnames.size()) ? a.channelnames[std::size_t(c)] : std::to_string(c);
+            }
+            failed |= d > t.fail && relative > t.failRelative;
+            warned |= d > warn && relative > t.warnRelative;
+        }
+        r.failing += failed;
+        r.warning += warned;
+    }
+    const double values = double(r.pixels) * channels;
+    r.meanError = sum / values;
+    r.rmsError = std::sqrt(sum2 / values);
+    r.psnr = r.rmsError > 0 ? 20 * std::log10(1 / r.rmsError) : std::numeric_limits<double>::infinity();
+
+    if (flip) r.meanFlip = meanFlip(displayVersion(test), displayVersion(reference));
+
+    const double pixels = double(r.pixels);
+    if (r.nonFiniteTest || r.nonFiniteReference) {
+        r.verdict = Verdict::Fail;
+        r.problem = std::to_string(r.nonFiniteTest) + " NaN or infinite pixels in the test image, " +
+                    std::to_string(r.nonFiniteReference) + " in the reference";
+    } else if (double(r.failing) > t.failPercent / 100 * pixels || r.maxError > t.hardFail ||
+               (flip && r.meanFlip > t.flipFail)) {
+        r.verdict = Verdict::Fail;
+    } else if (double(r.warning) > warnPercent / 100 * pixels || r.maxError > t.hardWarn) {
+        r.verdict = Verdict::Warn;
+    }
+    return r;
+}
+
+OIIO::ImageBuf differenceImage(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference) {
+    OIIO::ImageBuf difference = IBA::absdiff(test, reference);
+    const int channels = std::min(3, difference.nchannels());
+    OIIO::ImageBuf rgb = IBA::channels(difference, channels == 1 ? 3 : channels, channels == 1 ? std::vector<int>{0, 0, 0} : std::vector<int>{});
+    float largest = 0;
+    for (OIIO::ImageBuf::ConstIterator<float> p(rgb); !p.done(); ++p)
+        for (int c = 0; c < rgb.nchannels(); ++c)
+            if (std::isfinite(p[c])) largest = std::max(largest, p[c]);
+    const float scale = largest > 0 ? 1 / largest : 1;
+    for (OIIO::ImageBuf::Iterator<float> p(rgb); !p.done(); ++p)
+        for (int c = 0; c < rgb.nchannels(); ++c) p[c] = std::isfinite(p[c]) ? std::sqrt(std::min(1.0f, p[c] * scale)) : 1.0f;
+    return rgb;
+}
+
+OIIO::ImageBuf displayVersion(const OIIO::ImageBuf& image) {
+    const int n = image.nchannels();
+    OIIO::ImageBuf rgb = IBA::channels(image, 3, n >= 3 ? std::vector<int>{0, 1, 2} : std::vector<int>{0, 0, 0});
+    const bool linear = isLinear(image);
+    for (OIIO::ImageBuf::Iterator<float> p(rgb); !p.done(); ++p)
+        for (int c = 0; c < 3; ++c) {
+            float v = std::isfinite(p[c]) ? std::clamp(float(p[c]), 0.0f, 1.0f) : 1.0f;
+            if (linear) v = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+            p[c] = v;
+        }
+    return rgb;
+}
+
+}  // namespace keyray::io
