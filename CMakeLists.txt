@@ -92,6 +92,12 @@ if(KEYRAY_BUILD_TESTS)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray_cli>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
+  # Golden images: one test per case folder, rendered and compared by keyray itself
+  foreach(case materials lights interpolations hierarchy exr)
+    add_test(NAME golden.${case}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray_cli> ${case} ${PROJECT_BINARY_DIR}/golden)
+  endforeach()
+
   add_executable(test_io tests/io/test_compare.cpp)
   target_link_libraries(test_io PRIVATE keyray GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)

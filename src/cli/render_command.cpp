@@ -185,7 +185,7 @@ Command addRender(CLI::App& app) {
                     });
                     const auto writeStart = std::chrono::steady_clock::now();
                     if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8);
-                    else io::writeImageAtomically(film.exrImage(o->aovs), path, OIIO::TypeDesc::HALF);
+                    else io::writeImageAtomically(film.exrImage(o->aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(o->aovs));
                     const double writeSeconds = secondsSince(writeStart);
                     ++rendered;
                     dropped += stats.droppedSamples;

@@ -22,7 +22,8 @@ void createParentFolder(const std::string& path) {
                                                  (ec ? ec.message() : "a file is in the way"));
 }
 
-void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, OIIO::TypeDesc pixelType) {
+void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, OIIO::TypeDesc pixelType,
+                          const std::vector<OIIO::TypeDesc>& channelFormats) {
     createParentFolder(path);
     // The temporary name keeps the extension, which tells OpenImageIO the format
     static std::atomic<unsigned> counter{0};
@@ -35,6 +36,7 @@ void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, 
     if (!out) throw Error(ErrorKind::Usage, path + ": no image format for this extension (use .png or .exr)");
     OIIO::ImageSpec spec = image.spec();
     spec.set_format(pixelType);
+    if (!channelFormats.empty()) spec.channelformats = channelFormats;
     if (!out->open(temporary, spec)) {
         const std::string message = out->geterror();
         throw Error(ErrorKind::CannotCreate, path + ": cannot create: " + message);

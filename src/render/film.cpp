@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace keyray::render {
 
@@ -32,6 +31,12 @@ OIIO::ImageBuf Film::displayImage(double exposure) const {
     return image;
 }
 
+std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs) {
+    std::vector<OIIO::TypeDesc> formats(aovs ? 11 : 4, OIIO::TypeDesc::HALF);
+    if (aovs) formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
+    return formats;
+}
+
 OIIO::ImageBuf Film::exrImage(bool aovs) const {
     const int channels = aovs ? 11 : 4;
     OIIO::ImageSpec spec(width_, height_, channels, OIIO::TypeDesc::FLOAT);
@@ -55,7 +60,7 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
             values[3] = p.coverage / n;
             if (aovs) {
                 const float c = p.coverage > 0 ? p.coverage : 1;
-                values[4] = p.coverage > 0 ? p.depth / c : std::numeric_limits<float>::infinity();
+                values[4] = p.coverage > 0 ? p.depth / c : kMissDepth;
                 const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
                 for (int i = 0; i < 3; ++i) {
                     values[std::size_t(5 + i)] = normal[i];

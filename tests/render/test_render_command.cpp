@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 
 #include <chrono>
 #include <csignal>
@@ -134,7 +135,10 @@ TEST(RenderCommand, ExrWithAovs) {
     OIIO::ImageBuf image(dir.file("f_2.exr"));
     ASSERT_TRUE(image.read());
     const auto& spec = image.spec();
-    EXPECT_EQ(spec.format, OIIO::TypeDesc::HALF);
+    const auto file = OIIO::ImageInput::open(dir.file("f_2.exr"));
+    ASSERT_TRUE(file);
+    EXPECT_EQ(file->spec().channelformat(0), OIIO::TypeDesc::HALF);
+    EXPECT_EQ(file->spec().channelformat(4), OIIO::TypeDesc::FLOAT);  // depth
     EXPECT_EQ(spec.channelnames,
               (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}));
     // The centre pixel hits the scene: alpha 1, finite depth, unit normal
@@ -144,6 +148,9 @@ TEST(RenderCommand, ExrWithAovs) {
     EXPECT_GT(p[4], 1);
     EXPECT_LT(p[4], 10);
     EXPECT_NEAR(std::sqrt(p[5] * p[5] + p[6] * p[6] + p[7] * p[7]), 1, 0.05);
+    image.getpixel(24, 0, p, 11);  // the top row sees the sky: no depth
+    EXPECT_EQ(p[3], 0);
+    EXPECT_EQ(p[4], 1e10f);
 }
 
 TEST(RenderCommand, OutputErrors) {

@@ -33,9 +33,14 @@ public:
     OIIO::ImageBuf linearImage() const;
     /// 8-bit-ready display image: radiance x 2^exposure, then the sRGB transfer curve, clipped to [0, 1].
     OIIO::ImageBuf displayImage(double exposure) const;
-    /// R, G, B, A (coverage) and, with aovs, Z (camera depth; +inf where nothing was hit), N.X N.Y N.Z
-    /// (world normal) and albedo.R/G/B, all linear.
+    /// R, G, B, A (coverage) and, with aovs, Z (camera depth; kMissDepth where nothing was hit), N.X N.Y
+    /// N.Z (world normal) and albedo.R/G/B, all linear.
     OIIO::ImageBuf exrImage(bool aovs) const;
+    /// The file formats of exrImage's channels: half floats, but a 32-bit float depth.
+    static std::vector<OIIO::TypeDesc> exrChannelFormats(bool aovs);
+    /// The depth of a pixel where nothing was hit: finite (Blender's convention), so that comparisons,
+    /// which fail on infinities, still work.
+    static constexpr float kMissDepth = 1e10f;
 
 private:
     int width_, height_;
