@@ -4,12 +4,14 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/scene/mesh_files.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 namespace keyray::scene {
@@ -50,12 +52,16 @@ public:
         throw Error(ErrorKind::Data, out.str());
     }
 
+    const std::string& name() const { return name_; }
+
     std::string resolve(const std::string& path) const {
         const fs::path p(path);
         return p.is_absolute() || base_.empty() ? p.lexically_normal().string() : (fs::path(base_) / p).lexically_normal().string();
     }
 
     RenderSettings render;
+    /// Mesh files read so far, by path and tessellation: each is read and built once
+    mutable std::map<std::pair<std::string, int>, std::shared_ptr<const MeshData>> meshes;
 
 private:
     std::string name_;
@@ -519,7 +525,8 @@ ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) 
     ShapeDesc s;
     s.type = choice<ShapeType>(L, map.require("type"), map.path("type"), "shape type",
                                {{"sphere", ShapeType::Sphere}, {"box", ShapeType::Box}, {"plane", ShapeType::Plane},
-                                {"quad", ShapeType::Quad}, {"disk", ShapeType::Disk}, {"cylinder", ShapeType::Cylinder}});
+                                {"quad", ShapeType::Quad}, {"disk", ShapeType::Disk}, {"cylinder", ShapeType::Cylinder},
+                                {"mesh", ShapeType::Mesh}, {"bezier_patches", ShapeType::BezierPatches}});
     auto positive = [&](std::string_view key, double& out) {
         if (const Node* n = map.get(key)) {
             out = number(L, *n, map.path(key));
@@ -554,9 +561,30 @@ ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) 
             positiveSize(2);
             break;
         case ShapeType::Quad: positiveSize(2); break;
-        case ShapeType::Empty:
         case ShapeType::Mesh:
-        case ShapeType::BezierPatches: break;
+        case ShapeType::BezierPatches: {
+            const Node& file = map.require("file");
+            s.file = L.resolve(text(L, file, map.path("file")));
+            if (s.type == ShapeType::BezierPatches)
+                if (const Node* n = map.get("tessellation")) {
+                    s.tessellation = int(integer(L, *n, map.path("tessellation"), 1));
+                    if (s.tessellation > 256) L.fail(*n, map.path("tessellation"), "expected at most 256, got " + n->text);
+                }
+            auto& cached = L.meshes[{s.file, s.type == ShapeType::Mesh ? 0 : s.tessellation}];
+            if (!cached) {
+                try {
+                    cached = s.type == ShapeType::Mesh ? loadObj(s.file) : tessellate(readBezierPatches(s.file), s.tessellation);
+                } catch (const Error& e) {
+                    // Where in the scene the file was named, then what is wrong with it
+                    std::ostringstream out;
+                    out << L.name() << ':' << file.line << ':' << file.column << ": " << map.path("file") << ": " << e.what();
+                    throw Error(e.kind(), out.str());
+                }
+            }
+            s.mesh = cached;
+            break;
+        }
+        case ShapeType::Empty: break;
     }
     map.finish();
     return s;
@@ -664,6 +692,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
+    if (!map.get("material") && o.shape.mesh && o.shape.mesh->defaultColor) o.material.color = ColorChannel(*o.shape.mesh->defaultColor);
     optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) { o.material.color = colorChannel(L, n, p); });
     optionalChannel(L, map, "position", [&](const Node& n, const std::string& p) { o.position = vec3Channel(L, n, p); });
     const Node* rotation = map.get("rotation");

@@ -63,6 +63,8 @@ struct MeshData {
     std::vector<glm::vec3> normals;  ///< per vertex, unit; empty: flat shading
     std::vector<unsigned> indices;   ///< three per triangle
     bool twoSided = false;           ///< an open surface, shaded from both sides
+    std::size_t droppedTriangles = 0;  ///< degenerate triangles left out when the file was read
+    std::optional<glm::dvec3> defaultColor;  ///< the file's own diffuse colour (an OBJ's .mtl), if any
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
