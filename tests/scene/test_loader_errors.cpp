@@ -74,7 +74,7 @@ const BadScene kBadScenes[] = {
     {"MissingShapeType", "keyray: 1\nobjects:\n  - {name: a, shape: {radius: 1}}\n", "scene.yaml:3:22: objects[0].shape: missing required key 'type'"},
     {"UnknownShape", "keyray: 1\nobjects:\n  - {name: a, shape: {type: sphear}}\n",
      "scene.yaml:3:29: objects[0].shape.type: unknown shape type 'sphear' (did you mean 'sphere'?); expected one of "
-     "sphere, box, plane, quad, disk, cylinder"},
+     "sphere, box, plane, quad, disk, cylinder, mesh, bezier_patches"},
     {"KeyForShapeOfAnotherType", "keyray: 1\nobjects:\n  - {name: a, shape: {type: box, radius: 1}}\n",
      "scene.yaml:3:34: objects[0].shape: unknown key 'radius'"},
     {"MissingVersion", "render: {spp: 4}\n",
