@@ -41,11 +41,14 @@ add_library(keyray STATIC
   src/scene/snapshot.cpp
   src/scene/channels.cpp
   src/scene/mesh_files.cpp
+  src/scene/camera_rigs.cpp
+  src/scene/turntable.cpp
   src/io/image_file.cpp
   src/io/plot.cpp
   src/io/sequence.cpp
   src/io/compare.cpp
   src/io/flip.cpp
+  src/io/video.cpp
   src/render/shapes.cpp
   src/render/render_scene.cpp
   src/render/bsdf.cpp
@@ -58,6 +61,7 @@ add_library(keyray STATIC
   src/cli/scene_commands.cpp
   src/cli/render_command.cpp
   src/cli/compare_command.cpp
+  src/cli/video_commands.cpp
 )
 target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb tinyobjloader::tinyobjloader)
@@ -85,6 +89,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_loader_errors.cpp
     tests/scene/test_snapshot.cpp
     tests/scene/test_mesh_files.cpp
+    tests/scene/test_camera_rigs.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -105,7 +110,7 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_io PRIVATE keyray GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
   target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

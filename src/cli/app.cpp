@@ -18,6 +18,7 @@ int exitCode(ErrorKind kind) {
         case ErrorKind::MissingInput: return kExitNoInput;
         case ErrorKind::CannotCreate: return kExitCannotCreate;
         case ErrorKind::Io: return kExitIoError;
+        case ErrorKind::Unavailable: return kExitUnavailable;
         case ErrorKind::Internal: return kExitSoftware;
     }
     return kExitSoftware;
@@ -33,6 +34,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
     const std::vector<Command> commands{
         addRender(app),
+        addTurntable(app),
+        addVideo(app),
         addCompare(app),
         addValidate(app),
         addEval(app),

@@ -3,6 +3,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <keyray/scene/scene_desc.hpp>
+
+#include <cstdint>
+#include <string>
+
 #include <functional>
 #include <iosfwd>
 
@@ -17,6 +22,22 @@ struct Command {
     Action action;
 };
 
+/// The options of `keyray render`, shared by the commands that render.
+struct RenderOptions {
+    std::string scene, output, frames, resolution, embreeIsa;
+    int spp = 0, threads = 0;
+    double scale = 1;
+    std::int64_t seed = -1;
+    bool overwrite = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
+};
+
+/// Renders the frames of \p scene as `keyray render` does; returns the exit code.
+int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err);
+
+/// Adds `keyray video`.
+Command addVideo(CLI::App& app);
+/// Adds `keyray turntable`.
+Command addTurntable(CLI::App& app);
 /// Adds `keyray compare`.
 Command addCompare(CLI::App& app);
 /// Adds `keyray render`.

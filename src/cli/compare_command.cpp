@@ -40,45 +40,9 @@ struct Pair {
     std::string test, reference;  // empty: missing on that side
 };
 
-bool isImageFile(const fs::path& p) {
-    std::string ext = p.extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext == ".png" || ext == ".exr" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" || ext == ".hdr";
-}
-
-/// Frame number -> file, from a folder (the last run of digits of each image's name) or a '#' pattern.
-std::map<int, std::string> listSequence(const std::string& spec) {
-    std::map<int, std::string> frames;
-    fs::path folder;
-    std::regex name;
-    if (fs::is_directory(spec)) {
-        folder = spec;
-        name = std::regex(R"(^.*?(-?\d+)\D*$)");
-    } else {
-        const fs::path p(spec);
-        folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-        const std::string file = p.filename().string();
-        const std::size_t end = file.find_last_of('#') + 1;
-        std::size_t begin = end - 1;
-        while (begin > 0 && file[begin - 1] == '#') --begin;
-        auto escape = [](const std::string& s) { return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"); };
-        name = std::regex("^" + escape(file.substr(0, begin)) + "(-?\\d{" + std::to_string(end - begin) + ",})" + escape(file.substr(end)) + "$");
-        if (!fs::is_directory(folder)) throw Error(ErrorKind::MissingInput, spec + ": no such folder " + folder.string());
-    }
-    for (const auto& entry : fs::directory_iterator(folder)) {
-        if (!entry.is_regular_file() || !isImageFile(entry.path())) continue;
-        const std::string filename = entry.path().filename().string();
-        if (filename[0] == '.') continue;  // keyray's temporary files
-        std::smatch m;
-        const std::string stem = fs::is_directory(spec) ? entry.path().stem().string() : filename;
-        if (std::regex_match(stem, m, name)) frames[std::stoi(m[1])] = entry.path().string();
-    }
-    return frames;
-}
-
-bool isSequence(const std::string& spec) { return fs::is_directory(spec) || fs::path(spec).filename().string().find('#') != std::string::npos; }
-
 std::vector<Pair> pairInputs(const std::string& test, const std::string& reference) {
+    using io::isSequence;
+    using io::listSequence;
     for (const std::string& spec : {test, reference})
         if (!isSequence(spec) && !fs::exists(spec)) throw Error(ErrorKind::MissingInput, spec + ": no such file");
     const bool a = isSequence(test), b = isSequence(reference);

@@ -29,14 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RenderOptions {
-    std::string scene, output, frames, resolution, embreeIsa;
-    int spp = 0, threads = 0;
-    double scale = 1;
-    std::int64_t seed = -1;
-    bool overwrite = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
-};
-
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -120,8 +112,11 @@ Command addRender(CLI::App& app) {
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
-    return {c, [o](std::ostream& out, std::ostream& err) {
-                const scene::SceneDesc scene = scene::loadScene(o->scene);
+    return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
+}
+
+int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err) {
+                const RenderOptions* o = &options;
                 const scene::RenderSettings& r = scene.render;
 
                 render::RenderSettingsOverride settings;
@@ -210,7 +205,6 @@ Command addRender(CLI::App& app) {
                     err << "rendered " << rendered << " frame" << (rendered == 1 ? "" : "s") << (skipped ? ", skipped " + std::to_string(skipped) : "")
                         << " in " << duration(secondsSince(start)) << "\n";
                 return int(kExitOk);
-            }};
 }
 
 }  // namespace keyray::cli

@@ -3,6 +3,7 @@
 #include <keyray/core/error.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -47,6 +48,55 @@ std::string framePath(const std::string& pattern, int frame) {
     char number[32];
     std::snprintf(number, sizeof number, "%0*d", int(end - begin), frame);
     return normalised.substr(0, begin) + number + normalised.substr(end);
+}
+
+}  // namespace keyray::io
+
+namespace keyray::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool isImageFile(const fs::path& p) {
+    std::string ext = p.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext == ".png" || ext == ".exr" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" || ext == ".hdr";
+}
+
+}  // namespace
+
+bool isSequence(const std::string& spec) {
+    return fs::is_directory(spec) || fs::path(spec).filename().string().find('#') != std::string::npos;
+}
+
+std::map<int, std::string> listSequence(const std::string& spec) {
+    std::map<int, std::string> frames;
+    const bool folderGiven = fs::is_directory(spec);
+    fs::path folder;
+    std::regex name;
+    if (folderGiven) {
+        folder = spec;
+        name = std::regex(R"(^.*?(-?\d+)\D*$)");
+    } else {
+        const fs::path p(spec);
+        folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+        const std::string file = p.filename().string();
+        const std::size_t end = file.find_last_of('#') + 1;
+        std::size_t begin = end - 1;
+        while (begin > 0 && file[begin - 1] == '#') --begin;
+        auto escape = [](const std::string& s) { return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"); };
+        name = std::regex("^" + escape(file.substr(0, begin)) + "(-?\\d{" + std::to_string(end - begin) + ",})" + escape(file.substr(end)) + "$");
+        if (!fs::is_directory(folder)) throw Error(ErrorKind::MissingInput, spec + ": no such folder " + folder.string());
+    }
+    for (const auto& entry : fs::directory_iterator(folder)) {
+        if (!entry.is_regular_file() || !isImageFile(entry.path())) continue;
+        const std::string filename = entry.path().filename().string();
+        if (filename[0] == '.') continue;  // keyray's temporary files
+        std::smatch m;
+        const std::string subject = folderGiven ? entry.path().stem().string() : filename;
+        if (std::regex_match(subject, m, name)) frames[std::stoi(m[1])] = entry.path().string();
+    }
+    return frames;
 }
 
 }  // namespace keyray::io

@@ -43,7 +43,21 @@ NamedChannel worldPosition(const SceneDesc& scene, std::size_t index, std::strin
 std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
     std::vector<NamedChannel> out;
     const CameraDesc& camera = scene.camera;
-    out.push_back(named("camera.position", camera.position, kXyz));
+    if (camera.rig == CameraRig::Free) {
+        out.push_back(named("camera.position", camera.position, kXyz));
+    } else {
+        // The rig's result, evaluated as the renderer does
+        NamedChannel c;
+        c.name = "camera.position";
+        c.components = kXyz;
+        c.animated = true;
+        c.evaluate = [&scene](double t) {
+            const glm::dvec3 p = evaluate(scene, scene.render.frameOfTime(t)).camera.position;
+            return std::vector<double>{p.x, p.y, p.z};
+        };
+        out.push_back(std::move(c));
+        if (camera.rig == CameraRig::Path) out.push_back(named("camera.path.points", camera.path.points, kXyz));
+    }
     if (camera.lookAtObject >= 0)
         out.push_back(worldPosition(scene, std::size_t(camera.lookAtObject), "camera.look_at"));
     else

@@ -4,6 +4,7 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/mesh_files.hpp>
 
 #include <algorithm>
@@ -728,21 +729,68 @@ int resolveObject(const Loader& L, const SceneDesc& scene, const PendingName& pe
     L.fail(*pending.node, pending.path, message);
 }
 
+/// A point or an object's name: sets \p object (an index) or \p point (a channel)
+void pointOrObject(const Loader& L, const SceneDesc& scene, const Node& n, const std::string& path, Vec3Channel& point, int& object) {
+    if (n.kind == Kind::Scalar && !(n.plain && (std::isdigit(static_cast<unsigned char>(n.text[0])) || n.text[0] == '-')))
+        object = resolveObject(L, scene, {&n, path, n.text});
+    else
+        point = vec3Channel(L, n, path);
+}
+
 void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
     MapReader map(L, node, "camera");
     CameraDesc& c = scene.camera;
-    optionalChannel(L, map, "position", [&](const Node& n, const std::string& p) { c.position = vec3Channel(L, n, p); });
+    const Node* orbit = map.get("orbit");
+    const Node* path = map.get("path");
+    const Node* position = map.get("position");
+    if ((orbit != nullptr) + (path != nullptr) + (position != nullptr) > 1)
+        L.fail(node, "camera", "give one of 'position', 'orbit' and 'path'");
+    if (position) c.position = vec3Channel(L, *position, map.path("position"));
     if (const Node* n = map.get("look_at")) {
-        if (n->kind == Kind::Scalar && !(n->plain && std::isdigit(static_cast<unsigned char>(n->text[0]))))
-            c.lookAtObject = resolveObject(L, scene, {n, map.path("look_at"), n->text});
-        else
-            c.lookAt = vec3Channel(L, *n, map.path("look_at"));
+        pointOrObject(L, scene, *n, map.path("look_at"), c.lookAt, c.lookAtObject);
+        c.lookAtGiven = true;
     }
     optionalChannel(L, map, "up", [&](const Node& n, const std::string& p) { c.up = vec3Channel(L, n, p); });
     optionalChannel(L, map, "fov", [&](const Node& n, const std::string& p) {
         c.fov = scalarChannel(L, n, p);
         checkRange(L, n, p, c.fov, 0.01, 179, "a vertical field of view in degrees in (0, 180)");
     });
+    if (orbit) {
+        c.rig = CameraRig::Orbit;
+        MapReader o(L, *orbit, map.path("orbit"));
+        if (const Node* n = o.get("center")) pointOrObject(L, scene, *n, o.path("center"), c.orbit.center, c.orbit.centerObject);
+        optionalChannel(L, o, "radius", [&](const Node& n, const std::string& p) {
+            c.orbit.radius = scalarChannel(L, n, p);
+            checkRange(L, n, p, c.orbit.radius, 1e-6, 1e12, "a radius > 0");
+        });
+        optionalChannel(L, o, "height", [&](const Node& n, const std::string& p) { c.orbit.height = scalarChannel(L, n, p); });
+        optionalChannel(L, o, "start_angle", [&](const Node& n, const std::string& p) { c.orbit.startAngle = scalarChannel(L, n, p); });
+        optionalChannel(L, o, "turns", [&](const Node& n, const std::string& p) { c.orbit.turns = scalarChannel(L, n, p); });
+        o.finish();
+    }
+    if (path) {
+        c.rig = CameraRig::Path;
+        MapReader p(L, *path, map.path("path"));
+        const Node& points = p.require("points");
+        c.path.points = vec3Channel(L, points, p.path("points"));
+        if (c.path.points.keys().size() < 2 || !(c.path.points.lastTime() > c.path.points.firstTime()))
+            L.fail(points, p.path("points"), "expected a channel of at least two waypoints at different frames");
+        if (const Node* n = p.get("constant_speed")) c.path.constantSpeed = boolean(L, *n, p.path("constant_speed"));
+        optionalChannel(L, p, "ease", [&](const Node& n, const std::string& q) {
+            c.path.ease = scalarChannel(L, n, q);
+            checkRange(L, n, q, c.path.ease, 0, 0.5, "an ease fraction in [0, 0.5]");
+        });
+        optionalChannel(L, p, "look_ahead", [&](const Node& n, const std::string& q) {
+            c.path.lookAhead = scalarChannel(L, n, q);
+            checkRange(L, n, q, c.path.lookAhead, 1e-6, 1e12, "a distance > 0");
+        });
+        optionalChannel(L, p, "bank", [&](const Node& n, const std::string& q) {
+            c.path.bank = scalarChannel(L, n, q);
+            checkRange(L, n, q, c.path.bank, 0, 89, "a bank limit in degrees in [0, 89]");
+        });
+        p.finish();
+        c.path.table = buildPathTable(c.path.points, c.up.value(0));
+    }
     map.finish();
 }
 

@@ -1,3 +1,4 @@
+#include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/snapshot.hpp>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -13,18 +14,33 @@ glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
     return length > 1e-12 && std::isfinite(length) ? v / length : fallback;
 }
 
-CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double time) {
+CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double frame, double time) {
     const CameraDesc& desc = scene.camera;
     CameraState camera;
-    camera.position = desc.position.value(time);
-    const glm::dvec3 target = desc.lookAtObject >= 0 ? glm::dvec3(world[std::size_t(desc.lookAtObject)][3])
-                                                     : desc.lookAt.value(time);
+    glm::dvec3 target, upHint;
+    double roll = 0;
+    if (desc.rig == CameraRig::Free) {
+        camera.position = desc.position.value(time);
+        target = desc.lookAtObject >= 0 ? glm::dvec3(world[std::size_t(desc.lookAtObject)][3]) : desc.lookAt.value(time);
+        upHint = desc.up.value(time);
+    } else {
+        const RigPose pose = evaluateRig(scene, world, frame);
+        camera.position = pose.position;
+        target = pose.target;
+        upHint = pose.up;
+        roll = pose.roll;
+    }
     camera.forward = safeNormalize(target - camera.position, glm::dvec3(0, 0, 1));
-    glm::dvec3 up = safeNormalize(desc.up.value(time), glm::dvec3(0, 1, 0));
+    glm::dvec3 up = safeNormalize(upHint, glm::dvec3(0, 1, 0));
     if (std::fabs(glm::dot(up, camera.forward)) > 1 - 1e-9)  // looking along up: any perpendicular will do
         up = std::fabs(camera.forward.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
     camera.right = glm::normalize(glm::cross(camera.forward, up));
     camera.up = glm::cross(camera.right, camera.forward);
+    if (roll != 0) {  // positive roll tilts up towards the left: banking into a left turn
+        const glm::dvec3 right = camera.right, upright = camera.up;
+        camera.right = std::cos(roll) * right + std::sin(roll) * upright;
+        camera.up = std::cos(roll) * upright - std::sin(roll) * right;
+    }
     camera.fovDegrees = desc.fov.value(time);
     return camera;
 }
@@ -128,7 +144,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
         object.material = evaluateMaterial(desc.material, time);
         snapshot.objects.push_back(object);
     }
-    snapshot.camera = evaluateCamera(scene, world, time);
+    snapshot.camera = evaluateCamera(scene, world, frame, time);
     for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, time));
 
     const EnvironmentDesc& env = scene.environment;

@@ -13,6 +13,7 @@ enum ExitCode : int {
     kExitUsage = 64,          ///< bad command line
     kExitDataError = 65,      ///< invalid scene or input data
     kExitNoInput = 66,        ///< an input file is missing or unreadable
+    kExitUnavailable = 69,    ///< a program keyray runs (ffmpeg) is missing
     kExitSoftware = 70,       ///< internal error
     kExitCannotCreate = 73,   ///< an output file cannot be created
     kExitIoError = 74,        ///< reading or writing failed part-way

@@ -14,6 +14,7 @@ enum class ErrorKind {
     MissingInput,  ///< an input file is missing or unreadable
     CannotCreate,  ///< an output file or folder cannot be created
     Io,            ///< reading or writing failed part-way
+    Unavailable,   ///< a program keyray runs (ffmpeg) is not installed
     Internal,      ///< a bug, or a library failing unexpectedly
 };
 

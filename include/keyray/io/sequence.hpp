@@ -2,6 +2,7 @@
 /// \file
 /// Image sequences: frame selections ("1-96:2,100") and frame file names ("frame_####.png").
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,13 @@ std::string framePath(const std::string& pattern, int frame);
 
 /// The pattern with the '#' convention applied (a pattern without '#' gets "_####").
 std::string normalisePattern(const std::string& pattern);
+
+/// True for a folder or a path whose file name has a '#' run: a sequence rather than one image.
+bool isSequence(const std::string& spec);
+
+/// Frame number -> file of a sequence: a folder (every image in it, numbered by the last run of digits
+/// in its name) or a '#' pattern (the run stands for a number of at least that many digits). Hidden
+/// files (keyray's temporaries) are left out. Throws keyray::Error (MissingInput) for a missing folder.
+std::map<int, std::string> listSequence(const std::string& spec);
 
 }  // namespace keyray::io

@@ -47,13 +47,47 @@ struct RenderSettings {
     double frameOfTime(double time) const { return firstFrame + time * fps; }
 };
 
-/// The `camera:` section: a pinhole camera looking from a position at a point or an object.
+/// `camera.orbit`: a turntable camera circling a centre.
+struct OrbitRig {
+    Vec3Channel center{glm::dvec3(0)};
+    int centerObject = -1;        ///< follow this object's world position instead of `center`
+    ScalarChannel radius{5.0};
+    ScalarChannel height{1.0};    ///< above the centre
+    ScalarChannel startAngle{0.0};  ///< degrees; 0 puts the camera on the centre's -Z side
+    ScalarChannel turns{1.0};     ///< over the frame range (one step short of it with render.loop)
+};
+
+/// Samples of a path by arc length, built once when the scene is loaded.
+struct PathTable {
+    std::vector<double> times;    ///< channel times, increasing
+    std::vector<double> lengths;  ///< arc length from the start at each time
+    std::vector<glm::dvec3> ups;  ///< a rotation-minimising up vector at each time
+    double total() const { return lengths.empty() ? 0 : lengths.back(); }
+};
+
+/// `camera.path`: a flythrough along a spline through waypoints.
+struct PathRig {
+    Vec3Channel points{glm::dvec3(0)};  ///< the waypoints as keys; any interpolation
+    std::shared_ptr<const PathTable> table;
+    bool constantSpeed = true;    ///< false: the keys' own timing
+    ScalarChannel ease{0.15};     ///< fraction of the range spent speeding up, and slowing down, at each end
+    ScalarChannel lookAhead{2.0}; ///< distance along the path to look at, when there is no look_at
+    ScalarChannel bank{15.0};     ///< largest bank angle in turns, degrees
+};
+
+enum class CameraRig { Free, Orbit, Path };
+
+/// The `camera:` section: a pinhole camera looking from a position at a point or an object, or a rig.
 struct CameraDesc {
+    CameraRig rig = CameraRig::Free;
     Vec3Channel position{glm::dvec3(0, 1, -5)};
     Vec3Channel lookAt{glm::dvec3(0, 0, 0)};
     int lookAtObject = -1;  ///< index into SceneDesc::objects, or -1 to use lookAt
+    bool lookAtGiven = false;  ///< rigs: look_at was given (else an orbit looks at its centre, a path ahead)
     Vec3Channel up{glm::dvec3(0, 1, 0)};
     ScalarChannel fov{40.0};  ///< vertical field of view, degrees
+    OrbitRig orbit;
+    PathRig path;
 };
 
 /// Triangles of a mesh shape in object space, checked when loaded (indices in range, numbers finite, no

@@ -1,0 +1,126 @@
+// keyray video and keyray turntable: from frames (or a scene, or a model) to a video.
+
+#include "commands.hpp"
+
+#include <keyray/cli/app.hpp>
+#include <keyray/core/error.hpp>
+#include <keyray/io/image_file.hpp>
+#include <keyray/io/sequence.hpp>
+#include <keyray/io/video.hpp>
+#include <keyray/scene/loader.hpp>
+#include <keyray/scene/turntable.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <ostream>
+#include <regex>
+
+namespace keyray::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct VideoCommandOptions {
+    std::string input, output;
+    double fps = 0;
+    int crf = 18;
+    bool quiet = false;
+};
+
+struct TurntableCommandOptions {
+    std::string model, output = "output/turntable.mp4", resolution = "1280x720", sceneOut, up;
+    double seconds = 4, fps = 30;
+    int spp = 32;
+    bool quiet = false;
+};
+
+bool isScene(const std::string& path) {
+    const std::string ext = fs::path(path).extension().string();
+    return ext == ".yaml" || ext == ".yml";
+}
+
+void encode(const std::string& pattern, const std::string& output, double fps, int crf, bool quiet, std::ostream& err) {
+    io::VideoOptions v;
+    v.fps = fps;
+    v.crf = crf;
+    const io::VideoResult result = io::encodeVideo(pattern, output, v);
+    if (!quiet)
+        err << "wrote " << output << ": " << result.frames << " frames from frame " << result.firstFrame << " at " << fps << " fps ("
+            << double(result.frames) / fps << " s)\n";
+}
+
+}  // namespace
+
+Command addVideo(CLI::App& app) {
+    auto o = std::make_shared<VideoCommandOptions>();
+    CLI::App* command = app.add_subcommand("video", "Encode a frame sequence (or render a scene first) into .mp4 or .gif with ffmpeg");
+    command->add_option("input", o->input, "A frame pattern (frame_####.png), a folder of frames, or a scene (.yaml)")->required();
+    command->add_option("-o,--output", o->output, "The video: .mp4, .mov, .mkv (H.264, yuv420p) or .gif")->required();
+    command->add_option("--fps", o->fps, "Frames per second (default: the scene's, or 24)")->check(CLI::Range(0.1, 1000.0));
+    command->add_option("--crf", o->crf, "H.264 quality, 0 (lossless) to 51")->check(CLI::Range(0, 51))->capture_default_str();
+    command->add_flag("--quiet", o->quiet, "Print errors only");
+    return {command, [o](std::ostream& out, std::ostream& err) {
+                std::string pattern = o->input;
+                double fps = o->fps > 0 ? o->fps : 24;
+                if (isScene(o->input)) {
+                    // Render what is missing first, then encode the scene's frames
+                    const scene::SceneDesc scene = scene::loadScene(o->input);
+                    RenderOptions render;
+                    render.quiet = o->quiet;
+                    const int code = renderFrames(scene, render, out, err);
+                    if (code != kExitOk) return code;
+                    pattern = io::normalisePattern(scene.render.output);
+                    if (o->fps <= 0) fps = scene.render.fps;
+                }
+                encode(pattern, o->output, fps, o->crf, o->quiet, err);
+                return int(kExitOk);
+            }};
+}
+
+Command addTurntable(CLI::App& app) {
+    auto o = std::make_shared<TurntableCommandOptions>();
+    CLI::App* command = app.add_subcommand("turntable", "Render a seamless 360-degree turntable video of a model (.obj, .bpt)");
+    command->add_option("model", o->model, "The model: .obj, or .bpt (Bezier patches)")->required();
+    command->add_option("-o,--output", o->output, "The video (.mp4 or .gif); the frames go beside it")->capture_default_str();
+    command->add_option("--seconds", o->seconds, "Length of one turn")->check(CLI::Range(0.05, 3600.0))->capture_default_str();
+    command->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
+    command->add_option("--resolution", o->resolution, "WIDTHxHEIGHT")->capture_default_str();
+    command->add_option("--spp", o->spp, "Samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
+    command->add_option("--up", o->up, "The model's up axis, y or z (default: z for .bpt, y for .obj)")->check(CLI::IsMember({"y", "z"}));
+    command->add_option("--scene-out", o->sceneOut, "Also write the generated scene here, for editing");
+    command->add_flag("--quiet", o->quiet, "Print errors only");
+    return {command, [o](std::ostream& out, std::ostream& err) {
+                static const std::regex size(R"(^(\d{1,5})x(\d{1,5})$)");
+                std::smatch m;
+                if (!std::regex_match(o->resolution, m, size)) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + o->resolution + "'");
+                if (!fs::exists(o->model)) throw Error(ErrorKind::MissingInput, o->model + ": no such file");
+                const fs::path video(o->output);
+                scene::TurntableOptions t;
+                t.model = fs::absolute(o->model).lexically_normal().string();
+                t.seconds = o->seconds;
+                t.fps = o->fps;
+                t.width = std::stoi(m[1]);
+                t.height = std::stoi(m[2]);
+                t.spp = o->spp;
+                t.up = o->up.empty() ? 0 : o->up[0];
+                t.output = fs::absolute(video.parent_path() / (video.stem().string() + "_frames") / "frame_####.png").lexically_normal().string();
+                const std::string yaml = scene::turntableScene(t);
+                if (!o->sceneOut.empty()) {
+                    io::createParentFolder(o->sceneOut);
+                    std::ofstream file(o->sceneOut);
+                    file << yaml;
+                    if (!file) throw Error(ErrorKind::CannotCreate, o->sceneOut + ": cannot be written");
+                }
+                const scene::SceneDesc scene = scene::parseScene(yaml, "turntable.yaml", "");
+                RenderOptions render;
+                render.quiet = o->quiet;
+                render.overwrite = true;  // a new turntable: earlier frames may be of another model
+                const int code = renderFrames(scene, render, out, err);
+                if (code != kExitOk) return code;
+                encode(t.output, o->output, o->fps, 18, o->quiet, err);
+                return int(kExitOk);
+            }};
+}
+
+}  // namespace keyray::cli
