@@ -20,7 +20,7 @@ build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/keyray render scenes/showcase.yaml
+	$(BUILD)/keyray video scenes/turntable.yaml -o output/turntable.mp4
 
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)

@@ -228,3 +228,37 @@ TEST(Loader, EveryExampleSceneValidates) {
 
 }  // namespace
 }  // namespace keyray::scene
+
+namespace keyray::scene {
+namespace {
+
+TEST(Loader, ArraysRepeatAnObjectOnAGridWithDeterministicVariation) {
+    const std::string yaml = R"(keyray: 1
+objects:
+  - name: ground
+    shape: {type: plane}
+  - array: {count: [3, 1, 2], spacing: [2, 0, 5], seed: 7, scale_jitter: [0, 1, 0], colors: ["#ff0000", [0, 0, 1]]}
+    object: {name: house, shape: {type: box, size: [1, 2, 1]}, position: [0, 1, 0], parent: ground}
+)";
+    const SceneDesc a = parseScene(yaml, "s.yaml", "/"), b = parseScene(yaml, "s.yaml", "/");
+    ASSERT_EQ(a.objects.size(), 7u);
+    EXPECT_EQ(a.objects[1].name, "house_0_0_0");
+    EXPECT_EQ(a.objects[6].name, "house_2_0_1");
+    EXPECT_EQ(a.objects[6].parent, 0);
+    // centred: x in {-2, 0, 2}, z in {-2.5, 2.5}
+    EXPECT_NEAR(a.objects[1].position.value(0).x, -2, 1e-12);
+    EXPECT_NEAR(a.objects[6].position.value(0).z, 2.5, 1e-12);
+    for (std::size_t i = 1; i < 7; ++i) {
+        const double sy = a.objects[i].scale.value(0).y;
+        EXPECT_GE(sy, 1);
+        EXPECT_LT(sy, 2);
+        // a taller box is raised so that its base stays at y = 0: centre at half its height
+        EXPECT_NEAR(a.objects[i].position.value(0).y, sy, 1e-12);
+        EXPECT_EQ(a.objects[i].scale.value(0), b.objects[i].scale.value(0));  // the same seed, the same town
+        const glm::dvec3 c = a.objects[i].material.color.value(0);
+        EXPECT_TRUE(c == glm::dvec3(1, 0, 0) || c == glm::dvec3(0, 0, 1));
+    }
+}
+
+}  // namespace
+}  // namespace keyray::scene

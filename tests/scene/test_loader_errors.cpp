@@ -70,7 +70,7 @@ const BadScene kBadScenes[] = {
     {"SelfParent", "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}, parent: a}\n",
      "scene.yaml:3:43: objects[0].parent: the parent hierarchy has a cycle: a -> a"},
     {"DuplicateObjectName", "keyray: 1\nobjects:\n  - {name: a, shape: {type: box}}\n  - {name: a, shape: {type: box}}\n",
-     "scene.yaml:4:5: objects[1]: duplicate name 'a' (also objects[0])"},
+     "scene.yaml:4:5: objects: duplicate object name 'a'"},
     {"MissingShapeType", "keyray: 1\nobjects:\n  - {name: a, shape: {radius: 1}}\n", "scene.yaml:3:22: objects[0].shape: missing required key 'type'"},
     {"UnknownShape", "keyray: 1\nobjects:\n  - {name: a, shape: {type: sphear}}\n",
      "scene.yaml:3:29: objects[0].shape.type: unknown shape type 'sphear' (did you mean 'sphere'?); expected one of "
