@@ -19,6 +19,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(embree 3 CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 # Debian's OpenImageIO CMake target names OpenCV's include folder; the pkg-config target does not
 find_package(PkgConfig REQUIRED)
@@ -43,6 +44,7 @@ add_library(keyray STATIC
   src/scene/mesh_files.cpp
   src/scene/camera_rigs.cpp
   src/scene/turntable.cpp
+  src/scene/gltf_import.cpp
   src/io/image_file.cpp
   src/io/plot.cpp
   src/io/sequence.cpp
@@ -64,7 +66,7 @@ add_library(keyray STATIC
   src/cli/video_commands.cpp
 )
 target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb tinyobjloader::tinyobjloader)
+target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 target_compile_definitions(keyray PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
 
 # --- The thin executable, at build/keyray ---
@@ -90,6 +92,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_snapshot.cpp
     tests/scene/test_mesh_files.cpp
     tests/scene/test_camera_rigs.cpp
+    tests/scene/test_gltf.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

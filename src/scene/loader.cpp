@@ -5,6 +5,7 @@
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
+#include <keyray/scene/gltf_import.hpp>
 #include <keyray/scene/mesh_files.hpp>
 
 #include <algorithm>
@@ -676,7 +677,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     o.name = "object" + std::to_string(index);
     if (const Node* n = map.get("name")) o.name = text(L, *n, map.path("name"));
     if (const Node* n = map.get("shape")) o.shape = readShape(L, *n, map.path("shape"));
-    else o.shape.type = ShapeType::Empty;  // a transform only: a pivot for children
+    else o.shape.type = ShapeType::Empty;  // a transform only: a pivot for children (and for a glTF import)
     if (const Node* n = map.get("material")) {
         if (n->kind == Kind::Map) {
             o.material = readMaterial(L, *n, map.path("material"), o.name);
@@ -714,6 +715,10 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
                     L.fail(n, p, "visibility switches at keys: only step interpolation is allowed");
     });
     if (const Node* n = map.get("parent")) parent = PendingName{n, map.path("parent"), text(L, *n, map.path("parent"))};
+    if (const Node* n = map.get("gltf")) {
+        if (o.shape.type != ShapeType::Empty) L.fail(*n, path, "an object with 'gltf' holds the imported nodes: give it no 'shape'");
+        o.shape.file = L.resolve(text(L, *n, map.path("gltf")));  // imported when the object has its index
+    }
     map.finish();
     return o;
 }
@@ -922,6 +927,25 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
             parents.emplace_back();
             scene.objects.push_back(readObject(L, item, indexPath("objects", i), i, scene, parents.back()));
             nodes.push_back(&item);
+            if (scene.objects.back().shape.type == ShapeType::Empty && !scene.objects.back().shape.file.empty()) {
+                // A glTF import: its nodes become children of this object
+                const std::string file = scene.objects.back().shape.file;
+                const int importRoot = int(scene.objects.size()) - 1;
+                std::vector<ObjectDesc> imported;
+                try {
+                    imported = importGltf(file, scene.objects.back().name, importRoot, importRoot + 1);
+                } catch (const Error& e) {
+                    // Where in the scene the file was named, then what is wrong with it (its kind kept)
+                    std::ostringstream out;
+                    out << L.name() << ':' << item.line << ':' << item.column << ": " << indexPath("objects", i) << ".gltf: " << e.what();
+                    throw Error(e.kind(), out.str());
+                }
+                for (ObjectDesc& o : imported) {
+                    scene.objects.push_back(std::move(o));
+                    parents.emplace_back();
+                    nodes.push_back(&item);
+                }
+            }
         }
         for (std::size_t i = 0; i < scene.objects.size(); ++i)
             for (std::size_t j = 0; j < i; ++j)

@@ -1,0 +1,240 @@
+#include <keyray/scene/gltf_import.hpp>
+
+#include <keyray/core/error.hpp>
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/gtx/matrix_decompose.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+namespace keyray::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::Data, path + ": " + what); }
+
+/// Reads accessor \p index as floats: count x components. Checks bounds and finiteness.
+std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m, int index, int components) {
+    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) fail(path, "accessor " + std::to_string(index) + ": expected floats");
+    if (tinygltf::GetNumComponentsInType(std::uint32_t(a.type)) != components)
+        fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
+    const tinygltf::Buffer& buffer = m.buffers[std::size_t(view.buffer)];
+    const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
+    const std::size_t start = view.byteOffset + a.byteOffset;
+    if (a.count > 0 && start + stride * (a.count - 1) + std::size_t(components) * 4 > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
+        fail(path, "accessor " + std::to_string(index) + " reaches past its buffer");
+    std::vector<float> out(a.count * std::size_t(components));
+    for (std::size_t i = 0; i < a.count; ++i)
+        for (int c = 0; c < components; ++c) {
+            float v;
+            std::memcpy(&v, buffer.data.data() + start + i * stride + std::size_t(c) * 4, 4);
+            if (!std::isfinite(v)) fail(path, "accessor " + std::to_string(index) + ": a number that is not finite");
+            out[i * std::size_t(components) + std::size_t(c)] = v;
+        }
+    return out;
+}
+
+std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model& m, int index) {
+    const tinygltf::Accessor& a = m.accessors.at(std::size_t(index));
+    const tinygltf::BufferView& view = m.bufferViews.at(std::size_t(a.bufferView));
+    const tinygltf::Buffer& buffer = m.buffers.at(std::size_t(view.buffer));
+    const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 4;
+    if (size == 4 && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) fail(path, "accessor " + std::to_string(index) + ": indices must be unsigned integers");
+    const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(size), start = view.byteOffset + a.byteOffset;
+    if (a.count > 0 && start + stride * (a.count - 1) + std::size_t(size) > buffer.data.size()) fail(path, "accessor " + std::to_string(index) + " reaches past its buffer");
+    std::vector<unsigned> out(a.count);
+    for (std::size_t i = 0; i < a.count; ++i) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, buffer.data.data() + start + i * stride, std::size_t(size));
+        out[i] = v;
+    }
+    return out;
+}
+
+anim::Interpolation interpolationOf(const std::string& path, const std::string& name) {
+    if (name == "STEP") return anim::Interpolation::Step;
+    if (name == "LINEAR") return anim::Interpolation::Linear;
+    if (name == "CUBICSPLINE") return anim::Interpolation::Hermite;
+    fail(path, "unknown animation interpolation '" + name + "'");
+}
+
+/// A vec3 channel from a sampler: CUBICSPLINE outputs are (in-tangent, value, out-tangent) triples, the
+/// tangents per second, which keyray's Hermite keys take as they are (it scales them by the segment)
+Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+    const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 3);
+    const anim::Interpolation kind = interpolationOf(path, s.interpolation);
+    const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
+    if (values.size() != times.size() * 3 * per) fail(path, "an animation sampler's output does not match its input");
+    std::vector<anim::Key<glm::dvec3>> keys;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        auto at = [&](std::size_t i) { return glm::dvec3(values[3 * i], values[3 * i + 1], values[3 * i + 2]); };
+        anim::Key<glm::dvec3> key;
+        key.time = times[k];
+        if (per == 3) {
+            key.inTangent = at(3 * k);
+            key.value = at(3 * k + 1);
+            key.outTangent = at(3 * k + 2);
+        } else {
+            key.value = at(k);
+        }
+        keys.push_back(key);
+    }
+    try {
+        return Vec3Channel(keys, {kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+    } catch (const anim::ChannelError& e) {
+        fail(path, std::string("animation: ") + e.what());
+    }
+}
+
+QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+    const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 4);
+    const anim::Interpolation kind = interpolationOf(path, s.interpolation);
+    const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
+    if (values.size() != times.size() * 4 * per) fail(path, "an animation sampler's output does not match its input");
+    auto q = [&](std::size_t i) { return glm::dquat(values[4 * i + 3], values[4 * i], values[4 * i + 1], values[4 * i + 2]); };  // x y z w
+    std::vector<anim::QuatKey> keys;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        if (per == 1) {
+            keys.push_back({times[k], q(k), kind});
+            continue;
+        }
+        // The spec's cubic Hermite of the components, normalised, sampled for slerp
+        keys.push_back({times[k], q(3 * k + 1), anim::Interpolation::Linear});
+        if (k + 1 == times.size()) break;
+        const double h = times[k + 1] - times[k];
+        const glm::dquat p0 = q(3 * k + 1), b0 = q(3 * k + 2), a1 = q(3 * (k + 1)), p1 = q(3 * (k + 1) + 1);
+        for (int sub = 1; sub < 16; ++sub) {
+            const double u = sub / 16.0, u2 = u * u, u3 = u2 * u;
+            const glm::dquat v = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * h * b0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * h * a1;
+            keys.push_back({times[k] + u * h, glm::normalize(v), anim::Interpolation::Linear});
+        }
+    }
+    try {
+        return QuatChannel(keys, {anim::Interpolation::Linear, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+    } catch (const anim::ChannelError& e) {
+        fail(path, std::string("animation: ") + e.what());
+    }
+}
+
+}  // namespace
+
+std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
+    tinygltf::Model model;
+    tinygltf::TinyGLTF reader;
+    std::string err, warn;
+    const bool binary = fs::path(path).extension() == ".glb";
+    if (!(binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path)))
+        fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
+
+    std::vector<ObjectDesc> objects;
+    std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects
+    std::map<int, std::vector<std::shared_ptr<const MeshData>>> meshCache;
+    // Nodes in order; parents resolved after
+    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        const tinygltf::Node& node = model.nodes[n];
+        ObjectDesc o;
+        o.name = prefix + "/" + (node.name.empty() ? "node" + std::to_string(n) : node.name);
+        o.shape.type = ShapeType::Empty;
+        glm::dvec3 t(0), s(1);
+        glm::dquat r(1, 0, 0, 0);
+        if (node.matrix.size() == 16) {
+            glm::dmat4 m = glm::make_mat4(node.matrix.data());
+            glm::dvec3 skew;
+            glm::dvec4 perspective;
+            glm::decompose(m, s, r, t, skew, perspective);
+        } else {
+            if (node.translation.size() == 3) t = glm::dvec3(node.translation[0], node.translation[1], node.translation[2]);
+            if (node.rotation.size() == 4) r = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+            if (node.scale.size() == 3) s = glm::dvec3(node.scale[0], node.scale[1], node.scale[2]);
+        }
+        o.position = Vec3Channel(t);
+        o.orientation = QuatChannel(r);
+        o.scale = Vec3Channel(s);
+        objectOfNode[int(n)] = firstIndex + int(objects.size());
+        objects.push_back(o);
+        if (node.mesh < 0) continue;
+        if (std::size_t(node.mesh) >= model.meshes.size()) fail(path, "node " + std::to_string(n) + " names mesh " + std::to_string(node.mesh) + ", which does not exist");
+        // One child object per primitive, each with its mesh and base colour
+        const tinygltf::Mesh& mesh = model.meshes[std::size_t(node.mesh)];
+        auto& built = meshCache[node.mesh];
+        for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+            const tinygltf::Primitive& prim = mesh.primitives[p];
+            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines are not surfaces
+            if (built.size() <= p) {
+                auto data = std::make_shared<MeshData>();
+                const auto position = prim.attributes.find("POSITION");
+                if (position == prim.attributes.end()) fail(path, "mesh " + std::to_string(node.mesh) + " has a primitive without positions");
+                const std::vector<float> xyz = readFloats(path, model, position->second, 3);
+                for (std::size_t i = 0; i < xyz.size(); i += 3) data->positions.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+                const auto normal = prim.attributes.find("NORMAL");
+                if (normal != prim.attributes.end()) {
+                    const std::vector<float> n3 = readFloats(path, model, normal->second, 3);
+                    for (std::size_t i = 0; i < n3.size(); i += 3) data->normals.push_back(glm::normalize(glm::vec3(n3[i], n3[i + 1], n3[i + 2])));
+                    if (data->normals.size() != data->positions.size()) fail(path, "a primitive's normals and positions differ in count");
+                }
+                if (prim.indices >= 0) data->indices = readIndices(path, model, prim.indices);
+                else for (unsigned i = 0; i < data->positions.size(); ++i) data->indices.push_back(i);
+                for (unsigned i : data->indices)
+                    if (i >= data->positions.size()) fail(path, "mesh " + std::to_string(node.mesh) + ": index " + std::to_string(i) + " is out of range");
+                if (data->indices.size() % 3) fail(path, "mesh " + std::to_string(node.mesh) + ": the index count is not a multiple of 3");
+                built.resize(p + 1);
+                built[p] = data;
+            }
+            ObjectDesc part;
+            part.name = o.name + (mesh.primitives.size() > 1 ? "#" + std::to_string(p) : "#mesh");
+            part.shape.type = ShapeType::Mesh;
+            part.shape.file = path + "#" + std::to_string(node.mesh) + "." + std::to_string(p);
+            part.shape.mesh = built[p];
+            part.parent = objectOfNode[int(n)];
+            if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
+                const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
+                const glm::dvec3 base(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
+                part.material.color = ColorChannel(base);
+                if (pbr.metallicFactor >= 0.5) {
+                    part.material.type = MaterialType::Metal;
+                    part.material.roughness = ScalarChannel(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+                }
+            }
+            objects.push_back(part);
+        }
+    }
+    for (std::size_t n = 0; n < model.nodes.size(); ++n)
+        for (int child : model.nodes[n].children) {
+            if (child < 0 || std::size_t(child) >= model.nodes.size()) fail(path, "node " + std::to_string(n) + " names child " + std::to_string(child) + ", which does not exist");
+            objects[std::size_t(objectOfNode[child] - firstIndex)].parent = objectOfNode[int(n)];
+        }
+    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        ObjectDesc& o = objects[std::size_t(objectOfNode[int(n)] - firstIndex)];
+        if (o.parent < 0) o.parent = parentIndex;
+    }
+    // Animations: every channel of every animation, on its node's object
+    for (const tinygltf::Animation& animation : model.animations)
+        for (const tinygltf::AnimationChannel& channel : animation.channels) {
+            if (channel.sampler < 0 || std::size_t(channel.sampler) >= animation.samplers.size()) fail(path, "an animation channel names a sampler that does not exist");
+            if (!objectOfNode.count(channel.target_node)) fail(path, "an animation channel targets a node that does not exist");
+            ObjectDesc& o = objects[std::size_t(objectOfNode[channel.target_node] - firstIndex)];
+            const tinygltf::AnimationSampler& sampler = animation.samplers[std::size_t(channel.sampler)];
+            if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler);
+            else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler);
+            else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler);
+            // "weights" (morph targets): not imported
+        }
+    return objects;
+}
+
+}  // namespace keyray::scene
