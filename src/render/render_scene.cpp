@@ -30,6 +30,26 @@ scene::ShapeDesc unitSphere() {
     return s;
 }
 
+/// A ray from origin along direction for t in (0, tfar), with no hit yet
+RTCRayHit rayHit(const glm::vec3& origin, const glm::vec3& direction, float tfar) {
+    RTCRayHit rh;
+    rh.ray.org_x = origin.x;
+    rh.ray.org_y = origin.y;
+    rh.ray.org_z = origin.z;
+    rh.ray.dir_x = direction.x;
+    rh.ray.dir_y = direction.y;
+    rh.ray.dir_z = direction.z;
+    rh.ray.tnear = 0;
+    rh.ray.tfar = tfar;
+    rh.ray.time = 0;
+    rh.ray.mask = ~0u;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+}
+
 bool isAreaLight(const scene::LightDesc& light) {
     return light.type == scene::LightType::Quad || light.type == scene::LightType::Sphere;
 }
@@ -204,21 +224,7 @@ bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction,
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit rh;
-    rh.ray.org_x = origin.x;
-    rh.ray.org_y = origin.y;
-    rh.ray.org_z = origin.z;
-    rh.ray.dir_x = direction.x;
-    rh.ray.dir_y = direction.y;
-    rh.ray.dir_z = direction.z;
-    rh.ray.tnear = 0;
-    rh.ray.tfar = tfar;
-    rh.ray.time = 0;
-    rh.ray.mask = ~0u;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = rayHit(origin, direction, tfar);
     rtcIntersect1(top_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
@@ -288,21 +294,7 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
 bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    rh.ray.org_x = origin.x;
-    rh.ray.org_y = origin.y;
-    rh.ray.org_z = origin.z;
-    rh.ray.dir_x = direction.x;
-    rh.ray.dir_y = direction.y;
-    rh.ray.dir_z = direction.z;
-    rh.ray.tnear = 0;
-    rh.ray.tfar = distance * (1 + 1e-3f);
-    rh.ray.time = 0;
-    rh.ray.mask = ~0u;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = rayHit(origin, direction, distance * (1 + 1e-3f));
     rtcIntersect1(top_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
     return rh.hit.instID[0] == target && (primitive < 0 || rh.hit.primID == unsigned(primitive));
@@ -311,19 +303,7 @@ bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, f
 bool RenderScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRay ray;
-    ray.org_x = origin.x;
-    ray.org_y = origin.y;
-    ray.org_z = origin.z;
-    ray.dir_x = direction.x;
-    ray.dir_y = direction.y;
-    ray.dir_z = direction.z;
-    ray.tnear = 0;
-    ray.tfar = tfar;
-    ray.time = 0;
-    ray.mask = ~0u;
-    ray.id = 0;
-    ray.flags = 0;
+    RTCRay ray = rayHit(origin, direction, tfar).ray;
     rtcOccluded1(top_, &context, &ray);
     return ray.tfar < 0;
 }
