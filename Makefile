@@ -6,7 +6,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build binary demo test bench clean
 
 all: build
 
@@ -19,7 +19,11 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# Only the keyray binary: what the demo needs
+binary: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) --target keyray_cli
+
+demo: binary
 	$(BUILD)/keyray video scenes/turntable.yaml -o output/turntable.mp4
 
 test: build
