@@ -53,34 +53,21 @@ ComparisonResult compareImages(const OIIO::ImageBuf& test, const OIIO::ImageBuf&
 
     const double warn = t.warn >= 0 ? t.warn : t.fail;
     const double warnPercent = t.warnPercent >= 0 ? t.warnPercent : (t.warn >= 0 ? 0 : t.failPercent);
-    // Per pixel: fails when any channel does (idiff counts pixels, not channel values)
-    const int channels = a.nchannels;
-    double sum = 0, sum2 = 0;
-    OIIO::ImageBuf::ConstIterator<float> p(test), q(reference);
-    for (; !p.done(); ++p, ++q) {
-        bool failed = false, warned = false;
-        for (int c = 0; c < channels; ++c) {
-            const double x = p[c], y = q[c];
-            if (!std::isfinite(x) || !std::isfinite(y)) continue;  // counted above, always a failure
-            const double d = std::fabs(x - y), relative = d / std::max(1e-30, (std::fabs(x) + std::fabs(y)) / 2);
-            sum += d;
-            sum2 += d * d;
-            if (d > r.maxError) {
-                r.maxError = d;
-                r.maxX = p.x();
-                r.maxY = p.y();
-                r.maxChannel = c < int(a.channelnames.size()) ? a.channelnames[std::size_t(c)] : std::to_string(c);
-            }
-            failed |= d > t.fail && relative > t.failRelative;
-            warned |= d > warn && relative > t.warnRelative;
-        }
-        r.failing += failed;
-        r.warning += warned;
-    }
-    const double values = double(r.pixels) * channels;
-    r.meanError = sum / values;
-    r.rmsError = std::sqrt(sum2 / values);
-    r.psnr = r.rmsError > 0 ? 20 * std::log10(1 / r.rmsError) : std::numeric_limits<double>::infinity();
+    // OpenImageIO's comparison: per pixel, a pixel fails (warns) when any channel does, where a value
+    // fails when |a - b| > fail and |a - b| / mean(|a|, |b|) > failrelative. It never counts a NaN
+    // (every comparison with one is false): those are counted above and fail the image below.
+    // (Its `error` flag only says that some value exceeded the fail threshold: the verdict below is ours.)
+    const OIIO::ImageBufAlgo::CompareResults cr =
+        IBA::compare(test, reference, float(t.fail), float(warn), float(t.failRelative), float(t.warnRelative));
+    r.meanError = cr.meanerror;
+    r.rmsError = cr.rms_error;
+    r.psnr = r.rmsError > 0 ? cr.PSNR : std::numeric_limits<double>::infinity();
+    r.maxError = cr.maxerror;
+    r.maxX = cr.maxx;
+    r.maxY = cr.maxy;
+    r.maxChannel = cr.maxc >= 0 && cr.maxc < int(a.channelnames.size()) ? a.channelnames[std::size_t(cr.maxc)] : std::to_string(cr.maxc);
+    r.failing = std::size_t(cr.nfail);
+    r.warning = std::size_t(cr.nwarn);
 
     if (flip) r.meanFlip = meanFlip(displayVersion(test), displayVersion(reference));
 
