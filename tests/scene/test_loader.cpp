@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 namespace keyray::scene {
 namespace {
@@ -258,6 +259,27 @@ objects:
         const glm::dvec3 c = a.objects[i].material.color.value(0);
         EXPECT_TRUE(c == glm::dvec3(1, 0, 0) || c == glm::dvec3(0, 0, 1));
     }
+}
+
+}  // namespace
+}  // namespace keyray::scene
+
+namespace keyray::scene {
+namespace {
+
+TEST(Loader, TheReadmeExampleValidates) {
+    std::ifstream in(std::string(KEYRAY_SOURCE_DIR) + "/README.md");
+    std::string line, yaml;
+    bool inside = false;
+    while (std::getline(in, line)) {
+        if (line == "```yaml") { inside = true; continue; }
+        if (inside && line == "```") break;
+        if (inside) yaml += line + "\n";
+    }
+    ASSERT_FALSE(yaml.empty());
+    const SceneDesc s = parseScene(yaml, "README.md", "/tmp");
+    EXPECT_EQ(s.objects.size(), 2u);
+    EXPECT_EQ(s.camera.lookAtObject, 0);
 }
 
 }  // namespace
