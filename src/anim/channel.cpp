@@ -125,14 +125,15 @@ void Channel<T>::build() {
         if (h > 0) secants[k] = (keys_[k + 1].value - keys_[k].value) / h;
     }
 
-    // Build each run of strictly increasing times; jumps (equal times) separate runs
+    // Build each run of strictly increasing times; jumps (equal times) separate runs. The tangent
+    // estimates are indexed by key: each run writes its own range before reading it
+    std::vector<T> catmull(count), finite(count), monotone(count);
     std::size_t a = 0;
     while (a < count) {
         std::size_t b = a;
         while (b + 1 < count && keys_[b + 1].time > keys_[b].time) ++b;
         if (b > a) {
             // Tangent estimates at every key of the run, one-sided at its ends
-            std::vector<T> catmull(count), finite(count), monotone(count);
             for (std::size_t k = a; k <= b; ++k) {
                 if (k == a) {
                     catmull[k] = finite[k] = secants[a];
