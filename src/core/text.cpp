@@ -1,7 +1,9 @@
 #include <keyray/core/text.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <numeric>
 
 namespace keyray {
@@ -32,6 +34,12 @@ std::optional<std::string> closest(std::string_view word, const std::vector<std:
         }
     }
     return best;
+}
+
+std::string lowerExtension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
 }
 
 std::string formatNumber(double value) {

@@ -1,3 +1,4 @@
+#include <keyray/core/color.hpp>
 #include <keyray/io/compare.hpp>
 #include <keyray/io/flip.hpp>
 
@@ -106,7 +107,7 @@ OIIO::ImageBuf displayVersion(const OIIO::ImageBuf& image) {
     for (OIIO::ImageBuf::Iterator<float> p(rgb); !p.done(); ++p)
         for (int c = 0; c < 3; ++c) {
             float v = std::isfinite(p[c]) ? std::clamp(float(p[c]), 0.0f, 1.0f) : 1.0f;
-            if (linear) v = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+            if (linear) v = linearToSrgb(v);
             p[c] = v;
         }
     return rgb;

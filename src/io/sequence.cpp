@@ -1,6 +1,7 @@
 #include <keyray/io/sequence.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/text.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -58,8 +59,7 @@ namespace {
 namespace fs = std::filesystem;
 
 bool isImageFile(const fs::path& p) {
-    std::string ext = p.extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(p.string());
     return ext == ".png" || ext == ".exr" || ext == ".tif" || ext == ".tiff" || ext == ".jpg" || ext == ".jpeg" || ext == ".hdr";
 }
 

@@ -1,6 +1,7 @@
 #include <keyray/io/video.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/text.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
 
@@ -20,12 +21,6 @@ namespace keyray::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lowerExtension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 /// ffmpeg's printf-style input pattern for a file of the sequence: its frame digits become %0Nd
 std::string printfPattern(const std::string& file, int frame, int digits) {

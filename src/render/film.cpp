@@ -1,14 +1,11 @@
 #include <keyray/render/film.hpp>
 
+#include <keyray/core/color.hpp>
+
 #include <algorithm>
 #include <cmath>
 
 namespace keyray::render {
-
-float linearToSrgb(float c) {
-    c = std::clamp(c, 0.0f, 1.0f);
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-}
 
 OIIO::ImageBuf Film::linearImage() const {
     OIIO::ImageBuf image(OIIO::ImageSpec(width_, height_, 3, OIIO::TypeDesc::FLOAT));

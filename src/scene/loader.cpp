@@ -2,6 +2,7 @@
 
 #include "yaml_document.hpp"
 
+#include <keyray/core/color.hpp>
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
@@ -196,8 +197,6 @@ glm::dvec3 scaleValue(const Loader& L, const Node& node, const std::string& path
     if (node.kind == Kind::Scalar) return glm::dvec3(number(L, node, path));
     return vec3(L, node, path);
 }
-
-double srgbToLinear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 
 /// A colour: linear RGB as a list of 3 numbers, or an sRGB hex string "#rrggbb" / "#rgb".
 glm::dvec3 color(const Loader& L, const Node& node, const std::string& path) {

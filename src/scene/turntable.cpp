@@ -24,8 +24,7 @@ std::string num(double v) { return formatNumber(std::round(v * 1e6) / 1e6); }
 }  // namespace
 
 std::string turntableScene(const TurntableOptions& o) {
-    std::string ext = std::filesystem::path(o.model).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lowerExtension(o.model);
     const bool patches = ext == ".bpt";
     if (!patches && ext != ".obj") throw Error(ErrorKind::Usage, o.model + ": unknown model format '" + ext + "' (use .obj or .bpt)");
     const auto mesh = patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);

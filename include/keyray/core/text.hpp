@@ -16,6 +16,9 @@ std::size_t editDistance(std::string_view a, std::string_view b);
 /// fewer than half the word's length), else nullopt.
 std::optional<std::string> closest(std::string_view word, const std::vector<std::string_view>& candidates);
 
+/// The extension of \p path, lower case, with its dot (".png"); empty when there is none.
+std::string lowerExtension(const std::string& path);
+
 /// The shortest decimal text that reads back as exactly \p value.
 std::string formatNumber(double value);
 

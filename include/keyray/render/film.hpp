@@ -47,7 +47,4 @@ private:
     std::vector<Pixel> pixels_;
 };
 
-/// The sRGB transfer function (linear to display), for one channel in [0, 1].
-float linearToSrgb(float linear);
-
 }  // namespace keyray::render
