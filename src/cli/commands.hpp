@@ -31,6 +31,13 @@ struct RenderOptions {
     bool overwrite = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
 };
 
+/// An image size given as WIDTHxHEIGHT on the command line.
+struct Resolution {
+    int width, height;
+};
+/// Parses --resolution WIDTHxHEIGHT (1 to 32768 each). Throws keyray::Error (Usage).
+Resolution parseResolution(const std::string& text);
+
 /// Renders the frames of \p scene as `keyray render` does; returns the exit code.
 int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err);
 

@@ -4,6 +4,7 @@
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/text.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
 #include <keyray/render/renderer.hpp>
@@ -76,23 +77,17 @@ private:
     double lastDraw_ = -1;
 };
 
-void parseResolution(const std::string& text, render::RenderSettingsOverride& o) {
+}  // namespace
+
+Resolution parseResolution(const std::string& text) {
     static const std::regex pattern(R"(^(\d{1,5})x(\d{1,5})$)");
     std::smatch m;
     if (!std::regex_match(text, m, pattern)) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + text + "'");
-    o.width = std::stoi(m[1]);
-    o.height = std::stoi(m[2]);
-    if (o.width < 1 || o.height < 1 || o.width > 32768 || o.height > 32768)
+    const Resolution r{std::stoi(m[1]), std::stoi(m[2])};
+    if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768)
         throw Error(ErrorKind::Usage, "--resolution: sizes must be 1 to 32768, got '" + text + "'");
+    return r;
 }
-
-std::string extensionOf(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
-}  // namespace
 
 Command addRender(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
@@ -125,13 +120,17 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
                 settings.aovs = o->aovs;
                 settings.fixedNoise = o->fixedNoise;
                 settings.embreeIsa = o->embreeIsa;
-                if (!o->resolution.empty()) parseResolution(o->resolution, settings);
+                if (!o->resolution.empty()) {
+                    const Resolution size = parseResolution(o->resolution);
+                    settings.width = size.width;
+                    settings.height = size.height;
+                }
                 const int baseW = settings.width ? settings.width : r.width, baseH = settings.height ? settings.height : r.height;
                 settings.width = std::max(1, int(std::lround(baseW * o->scale)));
                 settings.height = std::max(1, int(std::lround(baseH * o->scale)));
 
                 const std::string pattern = io::normalisePattern(o->output.empty() ? r.output : o->output);
-                const std::string ext = extensionOf(pattern);
+                const std::string ext = lowerExtension(pattern);
                 if (ext != ".png" && ext != ".exr")
                     throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
                 if (o->aovs && ext != ".exr") throw Error(ErrorKind::Usage, "--aovs needs an .exr output, got " + pattern);

@@ -14,7 +14,6 @@
 #include <fstream>
 #include <memory>
 #include <ostream>
-#include <regex>
 
 namespace keyray::cli {
 namespace {
@@ -91,17 +90,15 @@ Command addTurntable(CLI::App& app) {
     command->add_option("--scene-out", o->sceneOut, "Also write the generated scene here, for editing");
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
-                static const std::regex size(R"(^(\d{1,5})x(\d{1,5})$)");
-                std::smatch m;
-                if (!std::regex_match(o->resolution, m, size)) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + o->resolution + "'");
+                const Resolution size = parseResolution(o->resolution);
                 if (!fs::exists(o->model)) throw Error(ErrorKind::MissingInput, o->model + ": no such file");
                 const fs::path video(o->output);
                 scene::TurntableOptions t;
                 t.model = fs::absolute(o->model).lexically_normal().string();
                 t.seconds = o->seconds;
                 t.fps = o->fps;
-                t.width = std::stoi(m[1]);
-                t.height = std::stoi(m[2]);
+                t.width = size.width;
+                t.height = size.height;
                 t.spp = o->spp;
                 t.up = o->up.empty() ? 0 : o->up[0];
                 t.output = fs::absolute(video.parent_path() / (video.stem().string() + "_frames") / "frame_####.png").lexically_normal().string();
