@@ -111,99 +111,98 @@ Command addRender(CLI::App& app) {
 }
 
 int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err) {
-                const RenderOptions* o = &options;
-                const scene::RenderSettings& r = scene.render;
+    const scene::RenderSettings& r = scene.render;
 
-                render::RenderSettingsOverride settings;
-                settings.spp = o->spp;
-                settings.seed = o->seed;
-                settings.aovs = o->aovs;
-                settings.fixedNoise = o->fixedNoise;
-                settings.embreeIsa = o->embreeIsa;
-                if (!o->resolution.empty()) {
-                    const Resolution size = parseResolution(o->resolution);
-                    settings.width = size.width;
-                    settings.height = size.height;
-                }
-                const int baseW = settings.width ? settings.width : r.width, baseH = settings.height ? settings.height : r.height;
-                settings.width = std::max(1, int(std::lround(baseW * o->scale)));
-                settings.height = std::max(1, int(std::lround(baseH * o->scale)));
+    render::RenderSettingsOverride settings;
+    settings.spp = options.spp;
+    settings.seed = options.seed;
+    settings.aovs = options.aovs;
+    settings.fixedNoise = options.fixedNoise;
+    settings.embreeIsa = options.embreeIsa;
+    if (!options.resolution.empty()) {
+        const Resolution size = parseResolution(options.resolution);
+        settings.width = size.width;
+        settings.height = size.height;
+    }
+    const int baseW = settings.width ? settings.width : r.width, baseH = settings.height ? settings.height : r.height;
+    settings.width = std::max(1, int(std::lround(baseW * options.scale)));
+    settings.height = std::max(1, int(std::lround(baseH * options.scale)));
 
-                const std::string pattern = io::normalisePattern(o->output.empty() ? r.output : o->output);
-                const std::string ext = lowerExtension(pattern);
-                if (ext != ".png" && ext != ".exr")
-                    throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
-                if (o->aovs && ext != ".exr") throw Error(ErrorKind::Usage, "--aovs needs an .exr output, got " + pattern);
+    const std::string pattern = io::normalisePattern(options.output.empty() ? r.output : options.output);
+    const std::string ext = lowerExtension(pattern);
+    if (ext != ".png" && ext != ".exr")
+        throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
+    if (options.aovs && ext != ".exr") throw Error(ErrorKind::Usage, "--aovs needs an .exr output, got " + pattern);
 
-                // The frames: the selection within the scene's range
-                std::vector<int> frames;
-                if (o->frames.empty()) {
-                    for (int f = r.firstFrame; f <= r.lastFrame; ++f) frames.push_back(f);
-                } else {
-                    std::vector<int> outside;
-                    for (int f : io::parseFrameSelection(o->frames)) (f >= r.firstFrame && f <= r.lastFrame ? frames : outside).push_back(f);
-                    if (!outside.empty() && !o->quiet)
-                        err << "keyray: warning: " << outside.size() << " selected frame" << (outside.size() == 1 ? " is" : "s are")
-                            << " outside the scene's frames " << r.firstFrame << "-" << r.lastFrame << " and skipped\n";
-                    if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no selected frame is inside the scene's frames");
-                }
+    // The frames: the selection within the scene's range
+    std::vector<int> frames;
+    if (options.frames.empty()) {
+        for (int f = r.firstFrame; f <= r.lastFrame; ++f) frames.push_back(f);
+    } else {
+        std::vector<int> outside;
+        for (int f : io::parseFrameSelection(options.frames)) (f >= r.firstFrame && f <= r.lastFrame ? frames : outside).push_back(f);
+        if (!outside.empty() && !options.quiet)
+            err << "keyray: warning: " << outside.size() << " selected frame" << (outside.size() == 1 ? " is" : "s are")
+                << " outside the scene's frames " << r.firstFrame << "-" << r.lastFrame << " and skipped\n";
+        if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no selected frame is inside the scene's frames");
+    }
 
-                std::unique_ptr<tbb::global_control> threads;
-                if (o->threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o->threads));
+    std::unique_ptr<tbb::global_control> threads;
+    if (options.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(options.threads));
 
-                const auto start = std::chrono::steady_clock::now();
-                render::Renderer renderer(scene, settings);
-                const double buildSeconds = secondsSince(start);
-                Progress progress(err, isatty(STDERR_FILENO) != 0, o->quiet, frames.size());
-                render::FrameStats total;
-                double totalWrite = 0;
-                std::size_t rendered = 0, skipped = 0;
-                std::uint64_t dropped = 0;
-                if (o->stats)
-                    out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
-                        << renderer.renderScene().prototypeCount() << " shapes\n"
-                        << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
+    const auto start = std::chrono::steady_clock::now();
+    render::Renderer renderer(scene, settings);
+    const double buildSeconds = secondsSince(start);
+    Progress progress(err, isatty(STDERR_FILENO) != 0, options.quiet, frames.size());
+    render::FrameStats total;
+    double totalWrite = 0;
+    std::size_t rendered = 0, skipped = 0;
+    std::uint64_t dropped = 0;
+    if (options.stats)
+        out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
+            << renderer.renderScene().prototypeCount() << " shapes\n"
+            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
 
-                for (std::size_t i = 0; i < frames.size(); ++i) {
-                    const int frame = frames[i];
-                    const std::string path = io::framePath(pattern, frame);
-                    if (!o->overwrite && fs::exists(path)) {
-                        ++skipped;
-                        progress.frameDone("frame " + std::to_string(frame) + ": " + path + " exists, skipped (--overwrite renders it again)");
-                        continue;
-                    }
-                    io::createParentFolder(path);
-                    render::FrameStats stats;
-                    const render::Film film = renderer.render(frame, stats, [&](std::size_t done, std::size_t count) {
-                        progress.tile(i, done, count, renderer.spp());
-                    });
-                    const auto writeStart = std::chrono::steady_clock::now();
-                    if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8);
-                    else io::writeImageAtomically(film.exrImage(o->aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(o->aovs));
-                    const double writeSeconds = secondsSince(writeStart);
-                    ++rendered;
-                    dropped += stats.droppedSamples;
-                    total.update.updateSeconds += stats.update.updateSeconds;
-                    total.update.commitSeconds += stats.update.commitSeconds;
-                    total.renderSeconds += stats.renderSeconds;
-                    total.rays += stats.rays;
-                    totalWrite += writeSeconds;
-                    progress.frameDone("frame " + std::to_string(frame) + ": " + path + " (" + duration(stats.renderSeconds) + ")");
-                    if (o->stats)
-                        out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
-                            << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
-                            << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
-                            << ',' << writeSeconds * 1e3 << '\n';
-                }
-                if (o->stats && rendered > 0)
-                    out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
-                        << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
-                        << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << totalWrite * 1e3 << '\n';
-                if (dropped > 0 && !o->quiet) err << "keyray: warning: " << dropped << " NaN or infinite samples were dropped\n";
-                if (!o->quiet)
-                    err << "rendered " << rendered << " frame" << (rendered == 1 ? "" : "s") << (skipped ? ", skipped " + std::to_string(skipped) : "")
-                        << " in " << duration(secondsSince(start)) << "\n";
-                return int(kExitOk);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const int frame = frames[i];
+        const std::string path = io::framePath(pattern, frame);
+        if (!options.overwrite && fs::exists(path)) {
+            ++skipped;
+            progress.frameDone("frame " + std::to_string(frame) + ": " + path + " exists, skipped (--overwrite renders it again)");
+            continue;
+        }
+        io::createParentFolder(path);
+        render::FrameStats stats;
+        const render::Film film = renderer.render(frame, stats, [&](std::size_t done, std::size_t count) {
+            progress.tile(i, done, count, renderer.spp());
+        });
+        const auto writeStart = std::chrono::steady_clock::now();
+        if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8);
+        else io::writeImageAtomically(film.exrImage(options.aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(options.aovs));
+        const double writeSeconds = secondsSince(writeStart);
+        ++rendered;
+        dropped += stats.droppedSamples;
+        total.update.updateSeconds += stats.update.updateSeconds;
+        total.update.commitSeconds += stats.update.commitSeconds;
+        total.renderSeconds += stats.renderSeconds;
+        total.rays += stats.rays;
+        totalWrite += writeSeconds;
+        progress.frameDone("frame " + std::to_string(frame) + ": " + path + " (" + duration(stats.renderSeconds) + ")");
+        if (options.stats)
+            out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
+                << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
+                << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
+                << ',' << writeSeconds * 1e3 << '\n';
+    }
+    if (options.stats && rendered > 0)
+        out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
+            << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
+            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << totalWrite * 1e3 << '\n';
+    if (dropped > 0 && !options.quiet) err << "keyray: warning: " << dropped << " NaN or infinite samples were dropped\n";
+    if (!options.quiet)
+        err << "rendered " << rendered << " frame" << (rendered == 1 ? "" : "s") << (skipped ? ", skipped " + std::to_string(skipped) : "")
+            << " in " << duration(secondsSince(start)) << "\n";
+    return int(kExitOk);
 }
 
 }  // namespace keyray::cli
