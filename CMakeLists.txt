@@ -34,9 +34,16 @@ add_library(keyray_anim STATIC
 target_include_directories(keyray_anim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(keyray_anim PUBLIC glm::glm)
 
-# --- Everything but main ---
-add_library(keyray STATIC
+# --- One library per layer; the link dependencies are the layering (anim <- scene <- render; io uses
+# core only; cli on top), so an include the wrong way fails to link ---
+add_library(keyray_core STATIC
   src/core/text.cpp
+)
+target_include_directories(keyray_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(keyray_core PUBLIC glm::glm)
+target_compile_definitions(keyray_core PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
+
+add_library(keyray_scene STATIC
   src/scene/yaml_document.cpp
   src/scene/loader.cpp
   src/scene/snapshot.cpp
@@ -45,12 +52,10 @@ add_library(keyray STATIC
   src/scene/camera_rigs.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
-  src/io/image_file.cpp
-  src/io/plot.cpp
-  src/io/sequence.cpp
-  src/io/compare.cpp
-  src/io/flip.cpp
-  src/io/video.cpp
+)
+target_link_libraries(keyray_scene PUBLIC keyray_anim keyray_core PRIVATE yaml-cpp tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
+
+add_library(keyray_render STATIC
   src/render/shapes.cpp
   src/render/render_scene.cpp
   src/render/bsdf.cpp
@@ -58,6 +63,20 @@ add_library(keyray STATIC
   src/render/integrator.cpp
   src/render/film.cpp
   src/render/renderer.cpp
+)
+target_link_libraries(keyray_render PUBLIC keyray_scene embree TBB::tbb)
+
+add_library(keyray_io STATIC
+  src/io/image_file.cpp
+  src/io/plot.cpp
+  src/io/sequence.cpp
+  src/io/compare.cpp
+  src/io/flip.cpp
+  src/io/video.cpp
+)
+target_link_libraries(keyray_io PUBLIC keyray_core PkgConfig::OIIO)
+
+add_library(keyray_cli STATIC
   src/cli/app.cpp
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
@@ -65,14 +84,12 @@ add_library(keyray STATIC
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
 )
-target_include_directories(keyray PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(keyray PUBLIC keyray_anim CLI11::CLI11 yaml-cpp PkgConfig::OIIO embree TBB::tbb tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
-target_compile_definitions(keyray PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
+target_link_libraries(keyray_cli PUBLIC keyray_render keyray_io CLI11::CLI11)
 
 # --- The thin executable, at build/keyray ---
-add_executable(keyray_cli src/main.cpp)
-set_target_properties(keyray_cli PROPERTIES OUTPUT_NAME keyray RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(keyray_cli PRIVATE keyray)
+add_executable(keyray src/main.cpp)
+set_target_properties(keyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(keyray PRIVATE keyray_cli)
 
 if(KEYRAY_BUILD_TESTS)
   enable_testing()
@@ -94,27 +111,27 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
   )
-  target_link_libraries(test_scene PRIVATE keyray GTest::gtest_main)
+  target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp)
-  target_link_libraries(test_render PRIVATE keyray GTest::gtest_main)
-  target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray_cli>")
+  target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
+  target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
   foreach(case materials lights interpolations hierarchy exr orbit path)
     add_test(NAME golden.${case}
-             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray_cli> ${case} ${PROJECT_BINARY_DIR}/golden)
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
   add_executable(test_io tests/io/test_compare.cpp)
-  target_link_libraries(test_io PRIVATE keyray GTest::gtest_main)
+  target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
-  target_link_libraries(test_cli PRIVATE keyray GTest::gtest_main)
+  target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 endif()
@@ -124,7 +141,7 @@ if(KEYRAY_BUILD_BENCHMARKS)
   add_executable(bench_spline bench/bench_spline.cpp)
   target_link_libraries(bench_spline PRIVATE keyray_anim benchmark::benchmark)
   add_executable(bench_rays bench/bench_rays.cpp)
-  target_link_libraries(bench_rays PRIVATE keyray)
+  target_link_libraries(bench_rays PRIVATE keyray_render)
   add_executable(bench_update bench/bench_update.cpp)
-  target_link_libraries(bench_update PRIVATE keyray)
+  target_link_libraries(bench_update PRIVATE keyray_render)
 endif()

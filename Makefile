@@ -21,7 +21,7 @@ build: deps $(BUILD)/CMakeCache.txt
 
 # Only the keyray binary: what the demo needs
 binary: deps $(BUILD)/CMakeCache.txt
-	cmake --build $(BUILD) -j $(JOBS) --target keyray_cli
+	cmake --build $(BUILD) -j $(JOBS) --target keyray
 
 demo: binary
 	$(BUILD)/keyray video scenes/turntable.yaml -o output/turntable.mp4
