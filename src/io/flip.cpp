@@ -6,6 +6,7 @@
 #include <keyray/io/flip.hpp>
 
 #include <keyray/core/color.hpp>
+#include <keyray/core/math.hpp>
 
 #include <algorithm>
 #include <array>
@@ -19,7 +20,7 @@ using Vec3 = std::array<float, 3>;
 
 constexpr float kQc = 0.7f, kPc = 0.4f, kPt = 0.95f, kW = 0.082f, kQf = 0.5f;
 constexpr Vec3 kD65{0.950428545377181f, 1.0f, 1.088900370798128f};
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = pi<double>;
 
 Vec3 linearToXyz(const Vec3& c) {
     return {0.4123908f * c[0] + 0.3575843f * c[1] + 0.1804808f * c[2], 0.2126390f * c[0] + 0.7151687f * c[1] + 0.0721923f * c[2],

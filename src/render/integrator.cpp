@@ -64,8 +64,8 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         const Bsdf bsdf(material);
         const glm::vec3 wo = -direction;
         glm::vec3 ng = hit.geometricNormal, ns = hit.shadingNormal;
-        // Opaque surfaces are lit from the side the ray came from; glass keeps its orientation
-        if (material.type != scene::MaterialType::Glass && glm::dot(wo, ng) < 0) {
+        // Opaque surfaces are lit from the side the ray came from; transmissive ones keep their orientation
+        if (!bsdf.isTransmissive() && glm::dot(wo, ng) < 0) {
             ng = -ng;
             ns = -ns;
         }

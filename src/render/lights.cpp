@@ -67,10 +67,10 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
                 e.area = glm::length(glm::cross(e.axisU, e.axisV));
             }
         } else {
-            const scene::MaterialState& m = frame.objects[std::size_t(instance.object)].material;
-            if (m.type != scene::MaterialType::Emissive || !(m.intensity > 0) || glm::dot(m.color, glm::dvec3(1)) <= 0) continue;
+            const glm::dvec3 emitted = scene::emission(frame.objects[std::size_t(instance.object)].material);
+            if (!(glm::dot(emitted, glm::dvec3(1)) > 0)) continue;
             const Prototype& p = scene.prototype(instance.prototype);
-            e.radiance = glm::vec3(m.color * m.intensity);
+            e.radiance = glm::vec3(emitted);
             const glm::mat3 linear(instance.worldFromObject);
             const float sx = glm::length(linear[0]), sy = glm::length(linear[1]), sz = glm::length(linear[2]);
             const bool uniformScale = std::fabs(sx - sy) <= 1e-5f * sx && std::fabs(sx - sz) <= 1e-5f * sx &&

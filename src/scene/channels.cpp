@@ -22,6 +22,22 @@ const std::vector<std::string> kXyz{"x", "y", "z"};
 const std::vector<std::string> kRgb{"r", "g", "b"};
 const std::vector<std::string> kValue{"value"};
 
+const std::vector<std::string>& columnsOf(ParamType type) {
+    switch (type) {
+        case ParamType::Number: return kValue;
+        case ParamType::Color: return kRgb;
+        case ParamType::Vector:
+        case ParamType::Direction: return kXyz;
+    }
+    return kValue;
+}
+
+/// Every parameter of a kind, from its own list, as PREFIX + name.
+template <typename K>
+void addParams(std::vector<NamedChannel>& out, const std::string& prefix, const K& kind) {
+    forEachParam<K>([&](const auto& param) { out.push_back(named(prefix + std::string(param.name), kind.*param.member, columnsOf(param.type))); });
+}
+
 NamedChannel worldPosition(const SceneDesc& scene, std::size_t index, std::string name) {
     NamedChannel c;
     c.name = std::move(name);
@@ -86,13 +102,7 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
         }
         out.push_back(named(prefix + "scale", o.scale, kXyz));
         out.push_back(named(prefix + "visible", o.visible, kValue));
-        out.push_back(named(prefix + "color", o.material.color, kRgb));
-        switch (o.material.type) {
-            case MaterialType::Metal: out.push_back(named(prefix + "roughness", o.material.roughness, kValue)); break;
-            case MaterialType::Glass: out.push_back(named(prefix + "ior", o.material.ior, kValue)); break;
-            case MaterialType::Emissive: out.push_back(named(prefix + "intensity", o.material.intensity, kValue)); break;
-            case MaterialType::Diffuse: break;
-        }
+        std::visit([&](const auto& kind) { addParams(out, prefix, kind); }, o.material.kind);
         out.push_back(worldPosition(scene, i, prefix + "world_position"));
     }
 

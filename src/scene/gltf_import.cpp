@@ -204,10 +204,15 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
                 const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
                 const glm::dvec3 base(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
-                part.material.color = ColorChannel(base);
                 if (pbr.metallicFactor >= 0.5) {
-                    part.material.type = MaterialType::Metal;
-                    part.material.roughness = ScalarChannel(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+                    materials::Metal metal;
+                    metal.color = ColorChannel(base);
+                    metal.roughness = ScalarChannel(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
+                    part.material.kind = metal;
+                } else {
+                    materials::Diffuse diffuse;
+                    diffuse.color = ColorChannel(base);
+                    part.material.kind = diffuse;
                 }
             }
             objects.push_back(part);

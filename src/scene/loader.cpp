@@ -4,6 +4,7 @@
 
 #include <keyray/core/color.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/math.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/gltf_import.hpp>
@@ -492,31 +493,40 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     map.finish();
 }
 
+/// Reads every parameter of a kind that \p map gives, from the kind's own parameter list.
+template <typename K>
+void readParams(const Loader& L, MapReader& map, K& kind) {
+    forEachParam<K>([&](const auto& param) {
+        optionalChannel(L, map, param.name, [&](const Node& n, const std::string& p) {
+            auto& channel = kind.*param.member;
+            if constexpr (std::is_same_v<std::decay_t<decltype(channel)>, ScalarChannel>) {
+                channel = scalarChannel(L, n, p);
+                if (param.range) checkRange(L, n, p, channel, param.range->min, param.range->max, std::string(param.range->expected));
+            } else {
+                channel = param.type == ParamType::Color ? colorChannel(L, n, p) : vec3Channel(L, n, p);
+            }
+        });
+    });
+}
+
+/// The kind named by \p node (one of \p Variant's alternatives), default-constructed.
+template <typename Variant>
+Variant kindOf(const Loader& L, const Node& node, const std::string& path, const std::string& what) {
+    const std::string name = text(L, node, path);
+    if (auto kind = makeKind<Variant>(name)) return *kind;
+    std::vector<std::string_view> names;
+    forEachAlternative<Variant>([&](auto tag) { names.push_back(decltype(tag)::type::kName); });
+    std::string message = "unknown " + what + " '" + name + "'";
+    if (const auto s = closest(name, names)) message += " (did you mean '" + *s + "'?)";
+    L.fail(node, path, message + "; expected one of " + join(names));
+}
+
 MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& path, const std::string& name) {
     MapReader map(L, node, path);
     MaterialDesc m;
     m.name = name;
-    if (const Node* n = map.get("type"))
-        m.type = choice<MaterialType>(L, *n, map.path("type"), "material type",
-                                      {{"diffuse", MaterialType::Diffuse}, {"metal", MaterialType::Metal},
-                                       {"glass", MaterialType::Glass}, {"emissive", MaterialType::Emissive}});
-    if (m.type == MaterialType::Glass) m.color = ColorChannel(glm::dvec3(1));
-    optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) { m.color = colorChannel(L, n, p); });
-    if (m.type == MaterialType::Metal)
-        optionalChannel(L, map, "roughness", [&](const Node& n, const std::string& p) {
-            m.roughness = scalarChannel(L, n, p);
-            checkRange(L, n, p, m.roughness, 0, 1, "a roughness in [0, 1]");
-        });
-    if (m.type == MaterialType::Glass)
-        optionalChannel(L, map, "ior", [&](const Node& n, const std::string& p) {
-            m.ior = scalarChannel(L, n, p);
-            checkRange(L, n, p, m.ior, 1, 10, "an index of refraction in [1, 10]");
-        });
-    if (m.type == MaterialType::Emissive)
-        optionalChannel(L, map, "intensity", [&](const Node& n, const std::string& p) {
-            m.intensity = scalarChannel(L, n, p);
-            checkRange(L, n, p, m.intensity, 0, 1e9, "an intensity >= 0");
-        });
+    if (const Node* n = map.get("type")) m.kind = kindOf<materials::MaterialKinds::Desc>(L, *n, map.path("type"), "material type");
+    std::visit([&](auto& kind) { readParams(L, map, kind); }, m.kind);
     map.finish();
     return m;
 }
@@ -693,8 +703,12 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
-    if (!map.get("material") && o.shape.mesh && o.shape.mesh->defaultColor) o.material.color = ColorChannel(*o.shape.mesh->defaultColor);
-    optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) { o.material.color = colorChannel(L, n, p); });
+    if (!map.get("material") && o.shape.mesh && o.shape.mesh->defaultColor) *o.material.color() = ColorChannel(*o.shape.mesh->defaultColor);
+    optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) {
+        ColorChannel* color = o.material.color();
+        if (!color) L.fail(n, p, "a " + std::string(kindName(o.material.kind)) + " material has no colour to override");
+        *color = colorChannel(L, n, p);
+    });
     optionalChannel(L, map, "position", [&](const Node& n, const std::string& p) { o.position = vec3Channel(L, n, p); });
     const Node* rotation = map.get("rotation");
     const Node* orientation = map.get("orientation");
@@ -764,10 +778,7 @@ void readArray(const Loader& L, const Node& node, const std::string& path, std::
     const ObjectDesc base = readObject(L, templateNode, item.path("object"), index, scene, parent);
     item.finish();
     auto random = [&](std::uint64_t i, std::uint64_t salt) {  // SplitMix64 of (seed, element, salt), in [0, 1)
-        std::uint64_t x = seed * 0x9e3779b97f4a7c15ull + i * 0xbf58476d1ce4e5b9ull + salt * 0x94d049bb133111ebull + 1;
-        x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-        x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-        return double((x ^ (x >> 31)) >> 11) * 0x1p-53;
+        return unitInterval(splitMix64Finalize(seed * 0x9e3779b97f4a7c15ull + i * 0xbf58476d1ce4e5b9ull + salt * 0x94d049bb133111ebull + 1));
     };
     std::uint64_t element = 0;
     for (int i = 0; i < int(count.x); ++i)
@@ -788,7 +799,8 @@ void readArray(const Loader& L, const Node& node, const std::string& path, std::
                     offset.y += halfHeight * base.scale.value(0).y * (grow.y - 1);
                 }
                 o.position = shifted(base.position, offset);
-                if (!colors.empty()) o.material.color = ColorChannel(colors[std::size_t(random(element, 4) * double(colors.size()))]);
+                if (!colors.empty())
+                    if (ColorChannel* color = o.material.color()) *color = ColorChannel(colors[std::size_t(random(element, 4) * double(colors.size()))]);
                 out.push_back(std::move(o));
                 parents.push_back(parent);
                 nodes.push_back(&node);

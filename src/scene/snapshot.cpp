@@ -46,13 +46,7 @@ CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>
 }
 
 MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
-    MaterialState m;
-    m.type = desc.type;
-    m.color = desc.color.value(time);
-    m.roughness = desc.roughness.value(time);
-    m.ior = desc.ior.value(time);
-    m.intensity = desc.intensity.value(time);
-    return m;
+    return std::visit([time](const auto& kind) -> MaterialState { return kind.evaluate(time); }, desc.kind);
 }
 
 LightState evaluateLight(const LightDesc& desc, double time) {
@@ -73,15 +67,26 @@ LightState evaluateLight(const LightDesc& desc, double time) {
 
 }  // namespace
 
+glm::dvec3 emission(const MaterialState& material) {
+    return std::visit([](const auto& state) { return state.emission(); }, material);
+}
+
+ColorChannel* MaterialDesc::color() {
+    ColorChannel* out = nullptr;
+    std::visit(
+        [&out](auto& k) {
+            forEachParam<std::decay_t<decltype(k)>>([&](const auto& p) {
+                if constexpr (std::is_same_v<std::decay_t<decltype(k.*p.member)>, ColorChannel>)
+                    if (p.name == "color") out = &(k.*p.member);
+            });
+        },
+        kind);
+    return out;
+}
+
 int SceneDesc::findObject(const std::string& name) const {
     for (std::size_t i = 0; i < objects.size(); ++i)
         if (objects[i].name == name) return int(i);
-    return -1;
-}
-
-int SceneDesc::findLight(const std::string& name) const {
-    for (std::size_t i = 0; i < lights.size(); ++i)
-        if (lights[i].name == name) return int(i);
     return -1;
 }
 

@@ -9,6 +9,13 @@
 namespace keyray::render {
 namespace {
 
+materials::Emissive emissive(const glm::dvec3& color, double intensity) {
+    materials::Emissive e;
+    e.color = scene::ColorChannel(color);
+    e.intensity = scene::ScalarChannel(intensity);
+    return e;
+}
+
 using scene::SceneDesc;
 
 /// A camera at (0, 0, -4) looking at the origin, small odd-sized image so that the centre pixel is on axis.
@@ -45,7 +52,7 @@ TEST(Furnace, DiffuseSphereInUniformEnvironmentReflectsAlbedoTimesEnvironment) {
     s.environment.color = scene::ColorChannel(glm::dvec3(1.0, 0.5, 0.25));
     scene::ObjectDesc ball;
     ball.shape.radius = 1;
-    ball.material.color = scene::ColorChannel(glm::dvec3(0.8, 0.6, 0.4));
+    *ball.material.color() = scene::ColorChannel(glm::dvec3(0.8, 0.6, 0.4));
     s.objects.push_back(ball);
     const Film film = renderOnce(s);
     const glm::dvec3 centre = meanOver(film, 12, 12, 20, 20);
@@ -66,7 +73,7 @@ TEST(Furnace, DiffusePlaneInUniformEnvironment) {
     plane.shape.type = scene::ShapeType::Plane;
     plane.shape.size = glm::dvec3(100, 1, 100);
     plane.rotation = scene::Vec3Channel(glm::dvec3(-90, 0, 0));  // facing the camera
-    plane.material.color = scene::ColorChannel(glm::dvec3(0.5));
+    *plane.material.color() = scene::ColorChannel(glm::dvec3(0.5));
     s.objects.push_back(plane);
     const glm::dvec3 mean = meanOver(renderOnce(s), 0, 0, 32, 32);
     EXPECT_NEAR(mean.r, 1.0, 1e-4);
@@ -79,7 +86,7 @@ TEST(Furnace, DiffusePlaneUnderAPointLight) {
     s.camera.position = scene::Vec3Channel(glm::dvec3(0, 3, -4));
     scene::ObjectDesc plane;
     plane.shape.type = scene::ShapeType::Plane;
-    plane.material.color = scene::ColorChannel(glm::dvec3(0.5));
+    *plane.material.color() = scene::ColorChannel(glm::dvec3(0.5));
     s.objects.push_back(plane);
     scene::LightDesc light;
     light.type = scene::LightType::Point;
@@ -114,7 +121,7 @@ SceneDesc planeUnder(double albedo) {
     scene::ObjectDesc plane;
     plane.shape.type = scene::ShapeType::Plane;
     plane.shape.size = glm::dvec3(100, 1, 100);
-    plane.material.color = scene::ColorChannel(glm::dvec3(albedo));
+    *plane.material.color() = scene::ColorChannel(glm::dvec3(albedo));
     s.objects.push_back(plane);
     return s;
 }
@@ -138,9 +145,7 @@ TEST(Furnace, EmissiveScaledSphere) {
     bulb.shape.radius = 1;
     bulb.scale = scene::Vec3Channel(glm::dvec3(0.5));
     bulb.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
-    bulb.material.type = scene::MaterialType::Emissive;
-    bulb.material.color = scene::ColorChannel(glm::dvec3(1));
-    bulb.material.intensity = scene::ScalarChannel(10.0);
+    bulb.material.kind = emissive(glm::dvec3(1), 10.0);
     s.objects.push_back(bulb);
     s.render.spp = 1024;
     const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
@@ -174,9 +179,7 @@ TEST(Furnace, EmissiveQuadUnderNonUniformScaleIsSampledWithItsAreaJacobian) {
     panel.shape.size = glm::dvec3(2, 1, 0.5);
     panel.scale = scene::Vec3Channel(glm::dvec3(0.5, 3, 2));
     panel.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
-    panel.material.type = scene::MaterialType::Emissive;
-    panel.material.color = scene::ColorChannel(glm::dvec3(1));
-    panel.material.intensity = scene::ScalarChannel(radiance);
+    panel.material.kind = emissive(glm::dvec3(1), radiance);
     s.objects.push_back(panel);
     const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
     EXPECT_NEAR(centre.r / (albedo / M_PI * quadIrradiance(1, h, radiance)), 1.0, 0.01);

@@ -104,12 +104,12 @@ materials:
   b: {color: [0.25, 0.5, 1]}
   c: {color: "#fff"}
 )");
-    const glm::dvec3 a = s.materials[0].color.value(0);
+    const glm::dvec3 a = s.materials[0].color()->value(0);
     EXPECT_DOUBLE_EQ(a.r, 1.0);
     EXPECT_NEAR(a.g, std::pow((0x88 / 255.0 + 0.055) / 1.055, 2.4), 1e-15);
     EXPECT_DOUBLE_EQ(a.b, 0.0);
-    EXPECT_EQ(s.materials[1].color.value(0), glm::dvec3(0.25, 0.5, 1));
-    EXPECT_EQ(s.materials[2].color.value(0), glm::dvec3(1));
+    EXPECT_EQ(s.materials[1].color()->value(0), glm::dvec3(0.25, 0.5, 1));
+    EXPECT_EQ(s.materials[2].color()->value(0), glm::dvec3(1));
 }
 
 TEST(Loader, MaterialsNamedInlineAndOverridden) {
@@ -123,17 +123,18 @@ objects:
   - {name: d, shape: {type: cylinder, radius: 0.2, height: 3}, material: {type: emissive, color: [1, 1, 1], intensity: 5}}
   - {name: e, shape: {type: quad, size: [2, 3]}}
 )");
-    EXPECT_EQ(s.objects[0].material.type, MaterialType::Metal);
-    EXPECT_EQ(s.objects[0].material.roughness.value(0), 0.1);
-    EXPECT_EQ(s.objects[1].material.type, MaterialType::Glass);
-    EXPECT_EQ(s.objects[1].material.ior.value(0), 1.33);
+    ASSERT_TRUE(s.objects[0].material.as<materials::Metal>());
+    EXPECT_EQ(s.objects[0].material.as<materials::Metal>()->roughness.value(0), 0.1);
+    ASSERT_TRUE(s.objects[1].material.as<materials::Glass>());
+    EXPECT_EQ(s.objects[1].material.as<materials::Glass>()->ior.value(0), 1.33);
     EXPECT_EQ(s.objects[1].shape.size, glm::dvec3(1, 2, 3));
-    EXPECT_EQ(s.objects[2].material.type, MaterialType::Metal);
-    EXPECT_EQ(s.objects[2].material.color.value(0), glm::dvec3(1, 0, 0));
-    EXPECT_EQ(s.objects[0].material.color.value(0), glm::dvec3(0.9));  // the named material is untouched
-    EXPECT_EQ(s.objects[3].material.intensity.value(0), 5);
+    EXPECT_TRUE(s.objects[2].material.as<materials::Metal>());
+    EXPECT_EQ(s.objects[2].material.color()->value(0), glm::dvec3(1, 0, 0));
+    EXPECT_EQ(s.objects[0].material.color()->value(0), glm::dvec3(0.9));  // the named material is untouched
+    ASSERT_TRUE(s.objects[3].material.as<materials::Emissive>());
+    EXPECT_EQ(s.objects[3].material.as<materials::Emissive>()->intensity.value(0), 5);
     EXPECT_EQ(s.objects[4].shape.size, glm::dvec3(2, 1, 3));
-    EXPECT_EQ(s.objects[4].material.type, MaterialType::Diffuse);
+    EXPECT_TRUE(s.objects[4].material.as<materials::Diffuse>());
 }
 
 TEST(Loader, LightsOfEveryType) {
@@ -214,7 +215,7 @@ objects:
   - {name: b, shape: *ball}
 )");
     EXPECT_EQ(s.objects[1].shape.radius, 2);
-    EXPECT_EQ(s.objects[0].material.color.value(0), glm::dvec3(0.5));
+    EXPECT_EQ(s.objects[0].material.color()->value(0), glm::dvec3(0.5));
 }
 
 TEST(Loader, EveryExampleSceneValidates) {
@@ -256,7 +257,7 @@ objects:
         // a taller box is raised so that its base stays at y = 0: centre at half its height
         EXPECT_NEAR(a.objects[i].position.value(0).y, sy, 1e-12);
         EXPECT_EQ(a.objects[i].scale.value(0), b.objects[i].scale.value(0));  // the same seed, the same town
-        const glm::dvec3 c = a.objects[i].material.color.value(0);
+        const glm::dvec3 c = a.objects[i].material.color()->value(0);
         EXPECT_TRUE(c == glm::dvec3(1, 0, 0) || c == glm::dvec3(0, 0, 1));
     }
 }

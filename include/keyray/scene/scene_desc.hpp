@@ -5,6 +5,7 @@
 
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
+#include <keyray/materials/registry.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -121,16 +122,19 @@ struct ShapeDesc {
     }
 };
 
-enum class MaterialType { Diffuse, Metal, Glass, Emissive };
-
-/// A material; every number is animatable.
+/// A material: one of the kinds in materials/registry.hpp, each with its own animatable parameters.
 struct MaterialDesc {
     std::string name;
-    MaterialType type = MaterialType::Diffuse;
-    ColorChannel color{glm::dvec3(0.8, 0.8, 0.8)};  ///< albedo, metal reflectance, glass tint, emission colour
-    ScalarChannel roughness{0.2};                   ///< metal: GGX alpha = roughness^2
-    ScalarChannel ior{1.5};                         ///< glass
-    ScalarChannel intensity{1.0};                   ///< emissive: radiance = color * intensity
+    materials::MaterialKinds::Desc kind;  ///< default: diffuse
+
+    /// The kind's parameters, when it is \p K.
+    template <typename K>
+    K* as() { return std::get_if<K>(&kind); }
+    template <typename K>
+    const K* as() const { return std::get_if<K>(&kind); }
+    /// The kind's `color` parameter (what an object's `color:` overrides), or null when it has none.
+    ColorChannel* color();
+    const ColorChannel* color() const { return const_cast<MaterialDesc*>(this)->color(); }
 };
 
 struct ObjectDesc {
@@ -186,7 +190,6 @@ struct SceneDesc {
     std::vector<ObjectDesc> objects;
 
     int findObject(const std::string& name) const;
-    int findLight(const std::string& name) const;
 };
 
 }  // namespace keyray::scene

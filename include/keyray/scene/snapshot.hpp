@@ -18,13 +18,11 @@ struct CameraState {
     double fovDegrees = 40;       ///< vertical
 };
 
-struct MaterialState {
-    MaterialType type = MaterialType::Diffuse;
-    glm::dvec3 color{0.8};
-    double roughness = 0.2;
-    double ior = 1.5;
-    double intensity = 1;
-};
+/// A material's values at one time: the State of its kind.
+using MaterialState = materials::MaterialKinds::State;
+
+/// Radiance a surface of this material emits (zero for all but emissive kinds).
+glm::dvec3 emission(const MaterialState& material);
 
 struct ObjectState {
     glm::dmat4 worldFromObject{1.0};

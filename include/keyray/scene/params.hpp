@@ -1,0 +1,128 @@
+#pragma once
+/// \file
+/// The parameters of a kind (a material, a light, an environment), listed once. Each kind has a static
+/// `parameters()` returning a tuple of Param entries: the scene-file name, the member that holds the
+/// channel, what it means, and the range its values must stay in. That one list drives the loader,
+/// `validate --channels` and the reference tables of docs/scene-format.md, so the three cannot drift.
+///
+/// Defaults are the default member initialisers of the kind, so a default-constructed kind is the
+/// kind with every parameter left out. Every parameter is a spline channel: every number animates.
+
+#include <keyray/anim/channel.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <string_view>
+#include <tuple>
+#include <utility>
+#include <variant>
+
+namespace keyray::scene {
+
+using anim::ColorChannel;
+using anim::ScalarChannel;
+using anim::Vec3Channel;
+
+/// What a parameter's values are, which decides how the scene file spells them.
+enum class ParamType {
+    Number,     ///< one number
+    Color,      ///< [r, g, b], "#rrggbb" or one grey number; linear values
+    Vector,     ///< [x, y, z]
+    Direction,  ///< [x, y, z], normalised when evaluated
+};
+
+/// Where a parameter's values must lie; `expected` completes "expected ..." in an error message.
+struct ParamRange {
+    double min, max;
+    std::string_view expected;
+};
+
+/// One parameter of kind \p Owner, held in the channel member \p member.
+template <typename Owner, typename ChannelT>
+struct Param {
+    std::string_view name;
+    ParamType type;
+    ChannelT Owner::*member;
+    std::string_view doc;
+    std::optional<ParamRange> range;
+};
+
+template <typename Owner>
+constexpr Param<Owner, ScalarChannel> number(std::string_view name, ScalarChannel Owner::*member, std::string_view doc,
+                                             ParamRange range) {
+    return {name, ParamType::Number, member, doc, range};
+}
+template <typename Owner>
+constexpr Param<Owner, ColorChannel> color(std::string_view name, ColorChannel Owner::*member, std::string_view doc) {
+    return {name, ParamType::Color, member, doc, std::nullopt};
+}
+template <typename Owner>
+constexpr Param<Owner, Vec3Channel> vector(std::string_view name, Vec3Channel Owner::*member, std::string_view doc) {
+    return {name, ParamType::Vector, member, doc, std::nullopt};
+}
+template <typename Owner>
+constexpr Param<Owner, Vec3Channel> direction(std::string_view name, Vec3Channel Owner::*member, std::string_view doc) {
+    return {name, ParamType::Direction, member, doc, std::nullopt};
+}
+
+/// Calls \p f(param) for every parameter of \p Kind, in the order listed.
+template <typename Kind, typename F>
+void forEachParam(F&& f) {
+    std::apply([&](const auto&... p) { (f(p), ...); }, Kind::parameters());
+}
+
+/// A list of kinds, registered once: the variant of their descriptions (with channels), of their
+/// per-frame states, and name lookup. `Kinds<A, B, C>` is the whole registration of a family.
+template <typename... K>
+struct Kinds {
+    using Desc = std::variant<K...>;
+    using State = std::variant<typename K::State...>;
+    static constexpr std::size_t size = sizeof...(K);
+    static constexpr std::string_view names[] = {K::kName...};
+};
+
+/// A type carried as a value: `typename decltype(tag)::type`.
+template <typename T>
+struct TypeTag {
+    using type = T;
+};
+
+namespace detail {
+template <typename Variant, typename F, std::size_t... I>
+void forEachAlternative(F&& f, std::index_sequence<I...>) {
+    (f(TypeTag<std::variant_alternative_t<I, Variant>>{}), ...);
+}
+}  // namespace detail
+
+/// Calls \p f(TypeTag<K>{}) for every alternative K of \p Variant, in order.
+template <typename Variant, typename F>
+void forEachAlternative(F&& f) {
+    detail::forEachAlternative<Variant>(std::forward<F>(f), std::make_index_sequence<std::variant_size_v<Variant>>{});
+}
+
+/// The kind named \p name, default-constructed, or nullopt.
+template <typename Variant>
+std::optional<Variant> makeKind(std::string_view name) {
+    std::optional<Variant> out;
+    forEachAlternative<Variant>([&](auto tag) {
+        using K = typename decltype(tag)::type;
+        if (!out && K::kName == name) out.emplace(std::in_place_type<K>);
+    });
+    return out;
+}
+
+/// The scene-file name of the kind \p desc holds.
+template <typename Variant>
+std::string_view kindName(const Variant& desc) {
+    return std::visit([](const auto& k) { return std::decay_t<decltype(k)>::kName; }, desc);
+}
+
+/// For std::visit with a set of lambdas.
+template <typename... F>
+struct Overloaded : F... {
+    using F::operator()...;
+};
+template <typename... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+}  // namespace keyray::scene
