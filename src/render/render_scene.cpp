@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace keyray::render {
 namespace {
@@ -50,8 +51,19 @@ RTCRayHit rayHit(const glm::vec3& origin, const glm::vec3& direction, float tfar
     return rh;
 }
 
-bool isAreaLight(const scene::LightDesc& light) {
-    return light.type == scene::LightType::Quad || light.type == scene::LightType::Sphere;
+/// The unit shape an area light kind is rendered as (see the kind's kUnitShape), or nullopt.
+std::optional<scene::ShapeDesc> areaLightShape(const scene::LightDesc& light) {
+    return std::visit(
+        [](const auto& kind) -> std::optional<scene::ShapeDesc> {
+            using K = std::decay_t<decltype(kind)>;
+            if constexpr (K::kArea) {
+                static_assert(K::kUnitShape == "quad" || K::kUnitShape == "sphere", "an area light is a unit quad or sphere");
+                return K::kUnitShape == "sphere" ? unitSphere() : unitQuad();
+            } else {
+                return std::nullopt;
+            }
+        },
+        light.kind);
 }
 
 }  // namespace
@@ -82,18 +94,13 @@ void EmbreeDevice::check(const char* what) const {
 // --- RenderScene ---
 
 glm::dmat4 areaLightTransform(const scene::LightState& light) {
-    const glm::dmat4 translate = glm::translate(glm::dmat4(1.0), light.position);
-    if (light.type == scene::LightType::Sphere) return glm::scale(translate, glm::dvec3(light.radius));
-    // Unit quad in XZ with normal +Y: rotate +Y onto the light's direction, scale to its size
-    const glm::dvec3 n = light.direction;
-    const glm::dvec3 helper = std::fabs(n.y) < 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
-    const glm::dvec3 x = glm::normalize(glm::cross(helper, n));
-    const glm::dvec3 z = glm::cross(x, n);
-    glm::dmat4 rotate(1.0);
-    rotate[0] = glm::dvec4(x, 0);
-    rotate[1] = glm::dvec4(n, 0);
-    rotate[2] = glm::dvec4(z, 0);
-    return translate * rotate * glm::scale(glm::dmat4(1.0), glm::dvec3(light.size.x, 1, light.size.y));
+    return std::visit(
+        [](const auto& state) {
+            using K = lights::LightKinds::KindOf<std::decay_t<decltype(state)>>;
+            if constexpr (K::kArea) return K::worldFromUnit(state);
+            else return glm::dmat4(1.0);
+        },
+        light);
 }
 
 int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
@@ -140,10 +147,11 @@ RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : 
         instances_.push_back(instance);
     }
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
-        if (!isAreaLight(scene.lights[i])) continue;
+        const std::optional<scene::ShapeDesc> shape = areaLightShape(scene.lights[i]);
+        if (!shape) continue;
         Instance instance;
         instance.areaLight = int(i);
-        instance.prototype = addPrototype(scene.lights[i].type == scene::LightType::Sphere ? unitSphere() : unitQuad());
+        instance.prototype = addPrototype(*shape);
         instances_.push_back(instance);
     }
     buildSeconds_ = secondsSince(start);
@@ -191,7 +199,7 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
         } else {
             const scene::LightState& light = frame.lights[std::size_t(instance.areaLight)];
             transform = areaLightTransform(light);
-            visible = glm::dot(light.radiance, glm::dvec3(1)) > 0;
+            visible = std::visit([](const auto& state) { return glm::dot(state.radiance, glm::dvec3(1)) > 0; }, light);
         }
         // A degenerate transform would make Embree's BVH (and our inverse) meaningless: hide it
         if (!(std::fabs(glm::determinant(glm::dmat3(transform))) > 1e-30)) visible = false;

@@ -5,6 +5,7 @@ namespace keyray::scene {
 namespace {
 
 std::vector<double> components(double v) { return {v}; }
+std::vector<double> components(const glm::dvec2& v) { return {v.x, v.y}; }
 std::vector<double> components(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
 
 template <typename T>
@@ -21,13 +22,16 @@ NamedChannel named(std::string name, const anim::Channel<T>& channel, std::vecto
 const std::vector<std::string> kXyz{"x", "y", "z"};
 const std::vector<std::string> kRgb{"r", "g", "b"};
 const std::vector<std::string> kValue{"value"};
+const std::vector<std::string> kSize{"width", "height"};
 
 const std::vector<std::string>& columnsOf(ParamType type) {
     switch (type) {
         case ParamType::Number: return kValue;
         case ParamType::Color: return kRgb;
         case ParamType::Vector:
-        case ParamType::Direction: return kXyz;
+        case ParamType::Direction:
+        case ParamType::Target: return kXyz;
+        case ParamType::Size2: return kSize;
     }
     return kValue;
 }
@@ -35,7 +39,16 @@ const std::vector<std::string>& columnsOf(ParamType type) {
 /// Every parameter of a kind, from its own list, as PREFIX + name.
 template <typename K>
 void addParams(std::vector<NamedChannel>& out, const std::string& prefix, const K& kind) {
-    forEachParam<K>([&](const auto& param) { out.push_back(named(prefix + std::string(param.name), kind.*param.member, columnsOf(param.type))); });
+    const bool targeted = hasTarget(kind);
+    forEachParam<K>([&](const auto& param) {
+        const auto& channel = kind.*param.member;
+        const std::string name = prefix + std::string(param.name);
+        if constexpr (std::is_same_v<std::decay_t<decltype(channel)>, std::optional<Vec3Channel>>) {
+            if (channel) out.push_back(named(name, *channel, kXyz));
+        } else if (!(targeted && param.type == ParamType::Direction)) {
+            out.push_back(named(name, channel, columnsOf(param.type)));
+        }
+    });
 }
 
 NamedChannel worldPosition(const SceneDesc& scene, std::size_t index, std::string name) {
@@ -106,20 +119,8 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
         out.push_back(worldPosition(scene, i, prefix + "world_position"));
     }
 
-    for (const LightDesc& light : scene.lights) {
-        const std::string prefix = "lights." + light.name + ".";
-        if (light.type != LightType::Directional) out.push_back(named(prefix + "position", light.position, kXyz));
-        out.push_back(named(prefix + "color", light.color, kRgb));
-        out.push_back(named(prefix + "intensity", light.intensity, kValue));
-        if (light.type == LightType::Spot || light.type == LightType::Directional || light.type == LightType::Quad) {
-            if (light.target) out.push_back(named(prefix + "target", *light.target, kXyz));
-            else out.push_back(named(prefix + "direction", light.direction, kXyz));
-        }
-        if (light.type == LightType::Spot) {
-            out.push_back(named(prefix + "angle", light.angle, kValue));
-            out.push_back(named(prefix + "blend", light.blend, kValue));
-        }
-    }
+    for (const LightDesc& light : scene.lights)
+        std::visit([&](const auto& kind) { addParams(out, "lights." + light.name + ".", kind); }, light.kind);
 
     const EnvironmentDesc& env = scene.environment;
     if (env.type == EnvironmentType::Constant) {

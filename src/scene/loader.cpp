@@ -375,6 +375,7 @@ const ValueParser<glm::dvec3> kVec3 = vec3;
 const ValueParser<glm::dvec3> kColor = color;
 
 ScalarChannel scalarChannel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kNumber); }
+Vec2Channel channel2(const Loader& L, const Node& node, const std::string& path) { return channel<glm::dvec2>(L, node, path, numbers<2>); }
 Vec3Channel vec3Channel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kVec3); }
 ColorChannel colorChannel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kColor); }
 
@@ -496,13 +497,27 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
 /// Reads every parameter of a kind that \p map gives, from the kind's own parameter list.
 template <typename K>
 void readParams(const Loader& L, MapReader& map, K& kind) {
+    const Node* direction = nullptr;
     forEachParam<K>([&](const auto& param) {
         optionalChannel(L, map, param.name, [&](const Node& n, const std::string& p) {
             auto& channel = kind.*param.member;
-            if constexpr (std::is_same_v<std::decay_t<decltype(channel)>, ScalarChannel>) {
+            using C = std::decay_t<decltype(channel)>;
+            if constexpr (std::is_same_v<C, ScalarChannel>) {
                 channel = scalarChannel(L, n, p);
                 if (param.range) checkRange(L, n, p, channel, param.range->min, param.range->max, std::string(param.range->expected));
+            } else if constexpr (std::is_same_v<C, Vec2Channel>) {
+                channel = channel2(L, n, p);
+                if (param.range)
+                    for (const auto& key : channel.keys())
+                        for (int i = 0; i < 2; ++i)
+                            if (!(key.value[i] >= param.range->min && key.value[i] <= param.range->max))
+                                L.fail(n, p, "expected " + std::string(param.range->expected) + ", got " + formatNumber(key.value[i]));
+            } else if constexpr (std::is_same_v<C, std::optional<Vec3Channel>>) {
+                // A target replaces the direction: the two together are a contradiction
+                if (direction) L.fail(n, map.path(), "give either 'direction' or 'target', not both");
+                channel = vec3Channel(L, n, p);
             } else {
+                if (param.type == ParamType::Direction) direction = &n;
                 channel = param.type == ParamType::Color ? colorChannel(L, n, p) : vec3Channel(L, n, p);
             }
         });
@@ -601,52 +616,13 @@ ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) 
     return s;
 }
 
-void readDirection(const Loader& L, MapReader& map, LightDesc& light) {
-    const Node* direction = map.get("direction");
-    const Node* target = light.type == LightType::Directional ? nullptr : map.get("target");
-    if (direction && target) L.fail(*target, map.path(), "give either 'direction' or 'target', not both");
-    if (direction) light.direction = vec3Channel(L, *direction, map.path("direction"));
-    if (target) light.target = vec3Channel(L, *target, map.path("target"));
-}
-
 LightDesc readLight(const Loader& L, const Node& node, const std::string& path, std::size_t index) {
     MapReader map(L, node, path);
     LightDesc light;
     light.name = "light" + std::to_string(index);
     if (const Node* n = map.get("name")) light.name = text(L, *n, map.path("name"));
-    light.type = choice<LightType>(L, map.require("type"), map.path("type"), "light type",
-                                   {{"point", LightType::Point}, {"spot", LightType::Spot},
-                                    {"directional", LightType::Directional}, {"quad", LightType::Quad},
-                                    {"sphere", LightType::Sphere}});
-    if (light.type != LightType::Directional)
-        optionalChannel(L, map, "position", [&](const Node& n, const std::string& p) { light.position = vec3Channel(L, n, p); });
-    optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) { light.color = colorChannel(L, n, p); });
-    optionalChannel(L, map, "intensity", [&](const Node& n, const std::string& p) {
-        light.intensity = scalarChannel(L, n, p);
-        checkRange(L, n, p, light.intensity, 0, 1e12, "an intensity >= 0");
-    });
-    if (light.type == LightType::Spot || light.type == LightType::Directional || light.type == LightType::Quad)
-        readDirection(L, map, light);
-    if (light.type == LightType::Spot) {
-        optionalChannel(L, map, "angle", [&](const Node& n, const std::string& p) {
-            light.angle = scalarChannel(L, n, p);
-            checkRange(L, n, p, light.angle, 0.01, 90, "a half-angle in degrees in (0, 90]");
-        });
-        optionalChannel(L, map, "blend", [&](const Node& n, const std::string& p) {
-            light.blend = scalarChannel(L, n, p);
-            checkRange(L, n, p, light.blend, 0, 1, "a blend in [0, 1]");
-        });
-    }
-    if (light.type == LightType::Quad)
-        if (const Node* n = map.get("size")) {
-            light.size = numbers<2>(L, *n, map.path("size"));
-            if (light.size.x <= 0 || light.size.y <= 0) L.fail(*n, map.path("size"), "sizes must be positive");
-        }
-    if (light.type == LightType::Sphere)
-        if (const Node* n = map.get("radius")) {
-            light.radius = number(L, *n, map.path("radius"));
-            if (light.radius <= 0) L.fail(*n, map.path("radius"), "expected a positive number, got " + n->text);
-        }
+    light.kind = kindOf<lights::LightKinds::Desc>(L, map.require("type"), map.path("type"), "light type");
+    std::visit([&](auto& kind) { readParams(L, map, kind); }, light.kind);
     map.finish();
     return light;
 }

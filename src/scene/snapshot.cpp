@@ -1,6 +1,8 @@
 #include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/snapshot.hpp>
 
+#include <keyray/core/math.hpp>
+
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
@@ -8,11 +10,6 @@
 
 namespace keyray::scene {
 namespace {
-
-glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
-    const double length = glm::length(v);
-    return length > 1e-12 && std::isfinite(length) ? v / length : fallback;
-}
 
 CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double frame, double time) {
     const CameraDesc& desc = scene.camera;
@@ -50,19 +47,7 @@ MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
 }
 
 LightState evaluateLight(const LightDesc& desc, double time) {
-    LightState light;
-    light.type = desc.type;
-    light.position = desc.position.value(time);
-    const glm::dvec3 direction = desc.target ? desc.target->value(time) - light.position : desc.direction.value(time);
-    light.direction = safeNormalize(direction, glm::dvec3(0, -1, 0));
-    light.radiance = desc.color.value(time) * desc.intensity.value(time);
-    const double angle = glm::radians(glm::clamp(desc.angle.value(time), 0.0, 90.0));
-    const double blend = glm::clamp(desc.blend.value(time), 0.0, 1.0);
-    light.cosOuter = std::cos(angle);
-    light.cosInner = std::cos(angle * (1 - blend));
-    light.size = desc.size;
-    light.radius = desc.radius;
-    return light;
+    return std::visit([time](const auto& kind) -> LightState { return kind.evaluate(time); }, desc.kind);
 }
 
 }  // namespace

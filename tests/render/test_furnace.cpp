@@ -88,11 +88,10 @@ TEST(Furnace, DiffusePlaneUnderAPointLight) {
     plane.shape.type = scene::ShapeType::Plane;
     *plane.material.color() = scene::ColorChannel(glm::dvec3(0.5));
     s.objects.push_back(plane);
-    scene::LightDesc light;
-    light.type = scene::LightType::Point;
-    light.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
-    light.intensity = scene::ScalarChannel(40.0);
-    s.lights.push_back(light);
+    lights::Point point;
+    point.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    point.intensity = scene::ScalarChannel(40.0);
+    s.lights.push_back(scene::LightDesc{"point", point});
     const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
     EXPECT_NEAR(centre.r / (0.5 / M_PI * 40 / 4), 1.0, 2e-3);
 }
@@ -128,12 +127,11 @@ SceneDesc planeUnder(double albedo) {
 
 TEST(Furnace, SphereAreaLightWithMis) {
     SceneDesc s = planeUnder(0.5);
-    scene::LightDesc light;
-    light.type = scene::LightType::Sphere;
-    light.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
-    light.radius = 0.5;
-    light.intensity = scene::ScalarChannel(10.0);
-    s.lights.push_back(light);
+    lights::Sphere sphere;
+    sphere.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    sphere.radius = scene::ScalarChannel(0.5);
+    sphere.intensity = scene::ScalarChannel(10.0);
+    s.lights.push_back(scene::LightDesc{"sphere", sphere});
     const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
     EXPECT_NEAR(centre.r / sphereEmitterAnswer(0.5, 10, 0.5, 2), 1.0, 0.01);
 }
@@ -156,13 +154,12 @@ TEST(Furnace, QuadAreaLightWithMis) {
     // A square quad light of side a at height h, facing down, above the plane point (quadIrradiance)
     const double a = 1, h = 2, radiance = 10, albedo = 0.5;
     SceneDesc s = planeUnder(albedo);
-    scene::LightDesc light;
-    light.type = scene::LightType::Quad;
-    light.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
-    light.direction = scene::Vec3Channel(glm::dvec3(0, -1, 0));
-    light.size = glm::dvec2(a, a);
-    light.intensity = scene::ScalarChannel(radiance);
-    s.lights.push_back(light);
+    lights::Quad quad;
+    quad.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
+    quad.direction = scene::Vec3Channel(glm::dvec3(0, -1, 0));
+    quad.size = scene::Vec2Channel(glm::dvec2(a, a));
+    quad.intensity = scene::ScalarChannel(radiance);
+    s.lights.push_back(scene::LightDesc{"quad", quad});
     const double expected = albedo / M_PI * quadIrradiance(a, h, radiance);
     const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
     EXPECT_NEAR(centre.r / expected, 1.0, 0.01);

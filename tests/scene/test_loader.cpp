@@ -91,7 +91,7 @@ lights:
       interpolation: bezier
       keys: [{frame: 0, value: 1, handle_out: 4}, {frame: 4, value: 2, handle_in: 0}, [4, 10], [10, 0]]
 )");
-    const ScalarChannel& c = s.lights[0].intensity;
+    const ScalarChannel& c = std::visit([](const auto& k) -> const ScalarChannel& { return k.intensity; }, s.lights[0].kind);
     EXPECT_NEAR(c.value(2), 0.125 * 1 + 0.375 * 4 + 0.375 * 0 + 0.125 * 2, 1e-12);
     EXPECT_EQ(c.value(4), 10);
     EXPECT_NEAR(c.value(4 - 1e-9), 2, 1e-6);
@@ -147,15 +147,18 @@ lights:
   - {name: b, type: sphere, position: [2, 2, 2], radius: 0.25}
 )");
     ASSERT_EQ(s.lights.size(), 5u);
-    EXPECT_EQ(s.lights[1].type, LightType::Spot);
-    EXPECT_TRUE(s.lights[1].target);
-    EXPECT_EQ(s.lights[3].size, glm::dvec2(2, 1));
-    EXPECT_EQ(s.lights[4].radius, 0.25);
+    ASSERT_TRUE(s.lights[1].as<lights::Spot>());
+    EXPECT_TRUE(s.lights[1].as<lights::Spot>()->target);
+    ASSERT_TRUE(s.lights[3].as<lights::Quad>());
+    EXPECT_EQ(s.lights[3].as<lights::Quad>()->size.value(0), glm::dvec2(2, 1));
+    ASSERT_TRUE(s.lights[4].as<lights::Sphere>());
+    EXPECT_EQ(s.lights[4].as<lights::Sphere>()->radius.value(0), 0.25);
     const FrameSnapshot f = evaluate(s, 1);
-    EXPECT_NEAR(f.lights[2].direction.y, -std::sqrt(0.5), 1e-12);
-    EXPECT_NEAR(f.lights[1].cosOuter, std::cos(glm::radians(25.0)), 1e-12);
-    EXPECT_NEAR(f.lights[1].cosInner, std::cos(glm::radians(20.0)), 1e-12);
-    EXPECT_EQ(f.lights[0].radiance, glm::dvec3(10));
+    EXPECT_NEAR(std::get<lights::Directional::State>(f.lights[2]).direction.y, -std::sqrt(0.5), 1e-12);
+    const auto& spot = std::get<lights::Spot::State>(f.lights[1]);
+    EXPECT_NEAR(spot.cosOuter, std::cos(glm::radians(25.0)), 1e-12);
+    EXPECT_NEAR(spot.cosInner, std::cos(glm::radians(20.0)), 1e-12);
+    EXPECT_EQ(std::get<lights::Point::State>(f.lights[0]).radiance, glm::dvec3(10));
 }
 
 TEST(Loader, EnvironmentGradient) {

@@ -2,6 +2,10 @@
 /// \file
 /// Constants and small integer mixing shared by every layer.
 
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <cmath>
 #include <cstdint>
 
 namespace keyray {
@@ -23,5 +27,11 @@ constexpr std::uint64_t mix64(std::uint64_t x) { return splitMix64Finalize(x + 0
 
 /// The top 53 bits of \p x as a double in [0, 1).
 constexpr double unitInterval(std::uint64_t x) { return double(x >> 11) * 0x1p-53; }
+
+/// A unit vector along v, or \p fallback when v has no usable length.
+inline glm::dvec3 safeNormalize(const glm::dvec3& v, const glm::dvec3& fallback) {
+    const double length = glm::length(v);
+    return length > 1e-12 && std::isfinite(length) ? v / length : fallback;
+}
 
 }  // namespace keyray

@@ -5,24 +5,29 @@
 /// environment. With up to kSampleAllLimit lights every light is sampled at each shading point (one
 /// shadow ray each); with more, one light is chosen uniformly.
 
+#include <keyray/lights/registry.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/render/sampling.hpp>
 #include <keyray/scene/snapshot.hpp>
 
 #include <algorithm>
+#include <variant>
 #include <vector>
 
 namespace keyray::render {
 
-struct LightSample {
-    glm::vec3 wi{0};       ///< unit, from the shading point towards the light
-    float distance = 0;    ///< to the sampled point; infinity for directional and environment
-    glm::vec3 radiance{0}; ///< arriving radiance (delta lights: irradiance-like term incl. 1/d^2)
-    float pdf = 0;         ///< solid angle, selection included; for delta lights the selection only
-    bool delta = false;
-    int instance = -1;     ///< the emitter instance sampled (area lights, emissive objects), else -1
-    int primitive = -1;    ///< the triangle sampled on an emissive mesh, else -1 (any part of the instance)
+using lights::EmitterHit;
+using lights::LightSample;
+
+namespace detail {
+template <typename>
+struct KindEmitters;
+template <typename... K>
+struct KindEmitters<scene::Kinds<K...>> {
+    template <typename... Extra>
+    using With = std::variant<typename K::Emitter..., Extra...>;
 };
+}  // namespace detail
 
 class LightSet {
 public:
@@ -50,17 +55,30 @@ public:
     bool isEmitter(unsigned instance) const { return emitterOf_[instance] >= 0; }
 
 private:
-    enum class Kind { Point, Spot, Directional, Quad, Sphere, Object, Environment };
-    struct Entry {
-        Kind kind;
-        glm::vec3 position{0}, direction{0}, radiance{0};
-        float cosOuter = 0, cosInner = 0, radius = 0;
-        glm::vec3 axisU{0}, axisV{0};  // quad: full edge vectors
-        int instance = -1;
-        float area = 0;                // quad: world area; object: object-space area
+    /// An emissive object, sampled uniformly by object-space area (any transform, mesh or sphere).
+    struct ObjectEmitter {
+        glm::vec3 radiance{0};
+        float area = 0;  ///< object-space area
         bool twoSided = false;
+        const Instance* instance = nullptr;
+        const Prototype* prototype = nullptr;
+        bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
+        glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const;
+        float pdfHit(const glm::vec3& p, const EmitterHit& hit, float select) const;
     };
-    float pdfArea(const Entry& e, const SurfaceHit& hit) const;
+    /// The environment, sampled by the cosine about the shading normal.
+    struct EnvironmentEmitter {
+        scene::EnvironmentState environment;
+        bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
+        glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
+        float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
+    };
+    using Emitter = detail::KindEmitters<lights::LightKinds>::With<lights::SphereEmitter, ObjectEmitter, EnvironmentEmitter>;
+    struct Entry {
+        Emitter emitter;
+        int instance = -1;
+    };
+
     float selection() const { return sampleAll() ? 1.0f : 1.0f / float(lights_.size()); }
 
     const RenderScene& scene_;

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <type_traits>
 #include <string_view>
 #include <tuple>
 #include <utility>
@@ -21,6 +22,7 @@ namespace keyray::scene {
 
 using anim::ColorChannel;
 using anim::ScalarChannel;
+using anim::Vec2Channel;
 using anim::Vec3Channel;
 
 /// What a parameter's values are, which decides how the scene file spells them.
@@ -29,6 +31,8 @@ enum class ParamType {
     Color,      ///< [r, g, b], "#rrggbb" or one grey number; linear values
     Vector,     ///< [x, y, z]
     Direction,  ///< [x, y, z], normalised when evaluated
+    Target,     ///< [x, y, z]: a point to aim at; when given it replaces the kind's Direction
+    Size2,      ///< [width, height]
 };
 
 /// Where a parameter's values must lie; `expected` completes "expected ..." in an error message.
@@ -46,6 +50,11 @@ struct Param {
     std::string_view doc;
     std::optional<ParamRange> range;
 };
+
+template <typename T>
+bool isSet(const std::optional<T>& v) { return v.has_value(); }
+template <typename T>
+bool isSet(const T&) { return true; }
 
 template <typename Owner>
 constexpr Param<Owner, ScalarChannel> number(std::string_view name, ScalarChannel Owner::*member, std::string_view doc,
@@ -65,11 +74,40 @@ constexpr Param<Owner, Vec3Channel> direction(std::string_view name, Vec3Channel
     return {name, ParamType::Direction, member, doc, std::nullopt};
 }
 
+template <typename Owner>
+constexpr Param<Owner, std::optional<Vec3Channel>> target(std::string_view name, std::optional<Vec3Channel> Owner::*member,
+                                                          std::string_view doc) {
+    return {name, ParamType::Target, member, doc, std::nullopt};
+}
+template <typename Owner>
+constexpr Param<Owner, Vec2Channel> size2(std::string_view name, Vec2Channel Owner::*member, std::string_view doc, ParamRange range) {
+    return {name, ParamType::Size2, member, doc, range};
+}
+
+/// Whether \p kind has a Target parameter that is set (it then replaces the Direction parameter).
+template <typename Kind>
+bool hasTarget(const Kind& kind) {
+    bool set = false;
+    std::apply([&](const auto&... p) { ((set = set || (p.type == ParamType::Target && isSet(kind.*p.member))), ...); }, Kind::parameters());
+    return set;
+}
+
 /// Calls \p f(param) for every parameter of \p Kind, in the order listed.
 template <typename Kind, typename F>
 void forEachParam(F&& f) {
     std::apply([&](const auto&... p) { (f(p), ...); }, Kind::parameters());
 }
+
+namespace detail {
+template <typename S, typename... K>
+struct KindWithState {
+    using type = void;
+};
+template <typename S, typename K, typename... Rest>
+struct KindWithState<S, K, Rest...> {
+    using type = std::conditional_t<std::is_same_v<typename K::State, S>, K, typename KindWithState<S, Rest...>::type>;
+};
+}  // namespace detail
 
 /// A list of kinds, registered once: the variant of their descriptions (with channels), of their
 /// per-frame states, and name lookup. `Kinds<A, B, C>` is the whole registration of a family.
@@ -79,6 +117,9 @@ struct Kinds {
     using State = std::variant<typename K::State...>;
     static constexpr std::size_t size = sizeof...(K);
     static constexpr std::string_view names[] = {K::kName...};
+    /// The kind whose State is \p S.
+    template <typename S>
+    using KindOf = typename detail::KindWithState<S, K...>::type;
 };
 
 /// A type carried as a value: `typename decltype(tag)::type`.

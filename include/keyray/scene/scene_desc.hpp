@@ -5,6 +5,7 @@
 
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
+#include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
 
 #include <glm/vec3.hpp>
@@ -150,23 +151,15 @@ struct ObjectDesc {
     int parent = -1;                         ///< index into SceneDesc::objects
 };
 
-enum class LightType { Point, Spot, Directional, Quad, Sphere };
-
+/// A light: one of the kinds in lights/registry.hpp.
 struct LightDesc {
     std::string name;
-    LightType type = LightType::Point;
-    Vec3Channel position{glm::dvec3(0, 5, 0)};
-    /// Where spot, directional and quad lights point: a direction, or the direction to `target`.
-    Vec3Channel direction{glm::dvec3(0, -1, 0)};
-    std::optional<Vec3Channel> target;
-    ColorChannel color{glm::dvec3(1)};
-    /// point, spot: radiant intensity (W/sr); directional: irradiance (W/m^2) on a facing surface;
-    /// quad, sphere: emitted radiance.
-    ScalarChannel intensity{1.0};
-    ScalarChannel angle{30.0};  ///< spot: half-angle of the cone, degrees
-    ScalarChannel blend{0.15};  ///< spot: fraction of the cone over which the edge falls off
-    glm::dvec2 size{1, 1};      ///< quad: width and height
-    double radius = 0.5;        ///< sphere
+    lights::LightKinds::Desc kind;
+
+    template <typename K>
+    K* as() { return std::get_if<K>(&kind); }
+    template <typename K>
+    const K* as() const { return std::get_if<K>(&kind); }
 };
 
 enum class EnvironmentType { Constant, Gradient };

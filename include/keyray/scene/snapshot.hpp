@@ -30,15 +30,8 @@ struct ObjectState {
     MaterialState material;
 };
 
-struct LightState {
-    LightType type = LightType::Point;
-    glm::dvec3 position{0};
-    glm::dvec3 direction{0, -1, 0};  ///< unit: where the light points
-    glm::dvec3 radiance{1};          ///< color * intensity (see LightDesc::intensity for the unit)
-    double cosOuter = 0, cosInner = 0;  ///< spot: cosines of the cone edge and of the full-intensity core
-    glm::dvec2 size{1, 1};
-    double radius = 0.5;
-};
+/// A light's values at one time: the State of its kind.
+using LightState = lights::LightKinds::State;
 
 struct EnvironmentState {
     EnvironmentType type = EnvironmentType::Constant;

@@ -1,0 +1,87 @@
+#pragma once
+/// \file
+/// What every light kind shares: the sample record of next-event estimation and the few facts of a
+/// surface hit that an area light's density and emission need. A light kind's render-time behaviour is
+/// its `Emitter`: built from the kind's State once per frame (area lights also from the world transform
+/// of their unit shape), it samples a direction from a shading point, and for area lights gives the
+/// radiance and density of a hit on it.
+
+#include <keyray/core/sampling.hpp>
+
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace keyray::lights {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+struct LightSample {
+    glm::vec3 wi{0};       ///< unit, from the shading point towards the light
+    float distance = 0;    ///< to the sampled point; infinity for directional and environment
+    glm::vec3 radiance{0}; ///< arriving radiance (delta lights: irradiance-like term incl. 1/d^2)
+    float pdf = 0;         ///< solid angle, selection included; for delta lights the selection only
+    bool delta = false;
+    int instance = -1;     ///< the emitter instance sampled (area lights, emissive objects), else -1
+    int primitive = -1;    ///< the triangle sampled on an emissive mesh, else -1 (any part of the instance)
+};
+
+/// A ray's hit on an emitter, as far as its emission and density depend on it.
+struct EmitterHit {
+    glm::vec3 position;
+    glm::vec3 geometricNormal;  ///< unit, world space, as wound
+    glm::vec3 objectNormal;     ///< unit, object space
+};
+
+/// The direction and distance from p to q.
+inline void pointTowards(const glm::vec3& p, const glm::vec3& q, LightSample& out) {
+    const glm::vec3 d = q - p;
+    out.distance = glm::length(d);
+    out.wi = d / out.distance;
+}
+
+/// A light that is a point, direction or cone: never hit by a ray, so nothing is emitted towards one
+/// and its density is not a solid angle.
+struct DeltaEmitter {
+    glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
+    float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
+};
+
+/// Samples the cone that a sphere of \p radius at \p centre subtends from p (also used for emissive
+/// spheres). Emits from its outside.
+struct SphereEmitter {
+    glm::vec3 centre{0}, radiance{0};
+    float radius = 0;
+
+    bool sample(const glm::vec3& p, const glm::vec3& /*n*/, glm::vec2 u, float select, LightSample& out) const {
+        const glm::vec3 toCentre = centre - p;
+        const float d2 = glm::dot(toCentre, toCentre), r2 = radius * radius;
+        if (d2 <= r2) return false;  // inside the light: it lights nothing here
+        const float cosMax = std::sqrt(std::max(0.0f, 1 - r2 / d2));
+        const Frame frame(toCentre / std::sqrt(d2));
+        out.wi = frame.toWorld(uniformCone(u, cosMax));
+        // Distance to the near side of the sphere along wi
+        const float b = glm::dot(out.wi, toCentre), disc = b * b - (d2 - r2);
+        out.distance = b - std::sqrt(std::max(0.0f, disc));
+        out.radiance = radiance;
+        out.pdf = select / (2 * kPi * (1 - cosMax));
+        out.delta = false;
+        return out.distance > 0 && std::isfinite(out.pdf);
+    }
+    glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const {
+        return glm::dot(-direction, hit.geometricNormal) > 0 ? radiance : glm::vec3(0);
+    }
+    float pdfHit(const glm::vec3& p, const EmitterHit&, float select) const {
+        const glm::vec3 toCentre = centre - p;
+        const float d2 = glm::dot(toCentre, toCentre), r2 = radius * radius;
+        if (d2 <= r2) return 0;
+        const float cosMax = std::sqrt(std::max(0.0f, 1 - r2 / d2));
+        return select / (2 * kPi * (1 - cosMax));
+    }
+};
+
+}  // namespace keyray::lights
