@@ -2,6 +2,7 @@
 #include <keyray/anim/channel.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -48,6 +49,116 @@ bool equal(const T& a, const T& b) {
     return true;
 }
 
+/// Rejects keys a channel cannot be built from: none at all, a time, value, tangent or handle that is
+/// not finite, a key before its predecessor, or three keys at one time. Keys are checked in order, each
+/// completely before the next, so the error names the first offending key.
+template <typename T>
+void validateKeys(const std::vector<Key<T>>& keys) {
+    if (keys.empty()) throw ChannelError("a channel needs at least one key", -1);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        const Key<T>& key = keys[i];
+        if (!std::isfinite(key.time)) throw ChannelError("time is not finite", long(i));
+        if (!isFinite(key.value)) throw ChannelError("value is not finite", long(i));
+        for (const auto* extra : {&key.inTangent, &key.outTangent, &key.handleIn, &key.handleOut})
+            if (*extra && !isFinite(**extra))
+                throw ChannelError("tangent or handle is not finite", long(i));
+        if (i == 0) continue;
+        if (key.time < keys[i - 1].time) {
+            std::ostringstream out;
+            out << "time " << key.time << " is before the previous key's time " << keys[i - 1].time;
+            throw ChannelError(out.str(), long(i));
+        }
+        if (i >= 2 && key.time == keys[i - 1].time && key.time == keys[i - 2].time) {
+            std::ostringstream out;
+            out << "three keys at time " << key.time << " (two make a jump, three are ambiguous)";
+            throw ChannelError(out.str(), long(i));
+        }
+    }
+}
+
+/// The slope of the straight line from each key to the next, (p[k+1] - p[k]) / (t[k+1] - t[k]), indexed
+/// by the first key; zero across a jump and at the last key.
+template <typename T>
+std::vector<T> secantSlopes(const std::vector<Key<T>>& keys) {
+    std::vector<T> secants(keys.size(), T{});
+    for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+        const double h = keys[k + 1].time - keys[k].time;
+        if (h > 0) secants[k] = (keys[k + 1].value - keys[k].value) / h;
+    }
+    return secants;
+}
+
+/// The last key of the run of strictly increasing times that starts at key \p a (\p a itself when the
+/// next key is a jump or there is none).
+template <typename T>
+std::size_t runEnd(const std::vector<Key<T>>& keys, std::size_t a) {
+    std::size_t b = a;
+    while (b + 1 < keys.size() && keys[b + 1].time > keys[b].time) ++b;
+    return b;
+}
+
+/// Slope estimates at every key, per unit of key time, for the kinds that derive their tangents from the
+/// key values. Indexed by key; each run writes its own range before reading it.
+template <typename T>
+struct TangentEstimates {
+    explicit TangentEstimates(std::size_t count) : catmull(count), finite(count), monotone(count) {}
+    std::vector<T> catmull;   ///< catmull-rom, and the hermite tangents and bezier handles a key leaves out
+    std::vector<T> finite;    ///< finite-difference: the mean of the two neighbouring secants
+    std::vector<T> monotone;  ///< monotone: the finite-difference slopes limited by Fritsch-Carlson
+};
+
+/// Limits the slopes of the run [a, b] so that the Hermite segments through them are monotone wherever
+/// the keys are (Fritsch-Carlson), one component at a time.
+template <typename T>
+void limitToMonotone(const std::vector<T>& secants, std::size_t a, std::size_t b, std::vector<T>& slopes) {
+    // Step 1: no slope at a local extremum or flat neighbour
+    for (std::size_t k = a + 1; k < b; ++k) {
+        for (int c = 0; c < Components<T>::count; ++c) {
+            const double left = Components<T>::at(secants[k - 1], c);
+            const double right = Components<T>::at(secants[k], c);
+            if (left * right <= 0) Components<T>::at(slopes[k], c) = 0;
+        }
+    }
+    // Step 2: bring (alpha, beta) inside the circle of radius 3, per segment
+    for (std::size_t k = a; k < b; ++k) {
+        for (int c = 0; c < Components<T>::count; ++c) {
+            const double d = Components<T>::at(secants[k], c);
+            double& m0 = Components<T>::at(slopes[k], c);
+            double& m1 = Components<T>::at(slopes[k + 1], c);
+            if (d == 0) {
+                m0 = m1 = 0;
+                continue;
+            }
+            const double alpha = m0 / d, beta = m1 / d;
+            const double radius2 = alpha * alpha + beta * beta;
+            if (radius2 > 9) {
+                const double tau = 3.0 / std::sqrt(radius2);
+                m0 = tau * alpha * d;
+                m1 = tau * beta * d;
+            }
+        }
+    }
+}
+
+/// Writes the tangent estimates at the keys of the run [a, b] (b > a): central inside the run, one-sided
+/// at its ends.
+template <typename T>
+void estimateTangents(const std::vector<Key<T>>& keys, std::size_t a, std::size_t b, const std::vector<T>& secants,
+                      TangentEstimates<T>& tangents) {
+    for (std::size_t k = a; k <= b; ++k) {
+        if (k == a) {
+            tangents.catmull[k] = tangents.finite[k] = secants[a];
+        } else if (k == b) {
+            tangents.catmull[k] = tangents.finite[k] = secants[b - 1];
+        } else {
+            tangents.catmull[k] = (keys[k + 1].value - keys[k - 1].value) / (keys[k + 1].time - keys[k - 1].time);
+            tangents.finite[k] = 0.5 * (secants[k - 1] + secants[k]);
+        }
+        tangents.monotone[k] = tangents.finite[k];
+    }
+    limitToMonotone(secants, a, b, tangents.monotone);
+}
+
 /// Solves the natural cubic spline's second derivatives M over keys [a, b] (times strictly
 /// increasing), with M[a] = M[b] = 0, by the Thomas algorithm on the non-uniform tridiagonal system
 ///   h[i-1] M[i-1] + 2 (h[i-1] + h[i]) M[i] + h[i] M[i+1] = 6 (d[i] - d[i-1]).
@@ -78,6 +189,59 @@ std::vector<T> naturalSecondDerivatives(const std::vector<Key<T>>& keys, std::si
     return m;
 }
 
+/// The interpolation of the segment that starts at \p key.
+template <typename T>
+Interpolation segmentInterpolation(const Key<T>& key, const ChannelOptions& options) {
+    return key.interpolation.value_or(options.interpolation);
+}
+
+/// The power-basis coefficients c0..c3, in u = (t - t[k]) / (t[k+1] - t[k]), of the segment from key \p k
+/// to key k + 1 of the run [a, b], filled in by \p kind. \p curvature holds the run's natural-spline
+/// second derivatives (naturalSecondDerivatives) and is only read by a natural segment.
+template <typename T>
+std::array<T, 4> segmentCubic(const std::vector<Key<T>>& keys, std::size_t a, std::size_t b, std::size_t k,
+                              Interpolation kind, const TangentEstimates<T>& tangents, const std::vector<T>& curvature) {
+    const T& p0 = keys[k].value;
+    const T& p1 = keys[k + 1].value;
+    const double h = keys[k + 1].time - keys[k].time;
+    auto hermite = [&](const T& m0, const T& m1) { return combineBasis(kHermiteBasis, p0, p1, m0 * h, m1 * h); };
+    switch (kind) {
+        case Interpolation::Step:
+            break;
+        case Interpolation::Linear:
+            return {p0, p1 - p0, T{}, T{}};
+        case Interpolation::Ease:
+            return {p0, T{}, 3.0 * (p1 - p0), -2.0 * (p1 - p0)};
+        case Interpolation::Natural: {
+            const T& m0 = curvature[k - a];
+            const T& m1 = curvature[k - a + 1];
+            return {p0, (p1 - p0) - h * h * (2.0 * m0 + m1) / 6.0, 0.5 * h * h * m0, h * h * (m1 - m0) / 6.0};
+        }
+        case Interpolation::Hermite:
+            return hermite(keys[k].outTangent.value_or(tangents.catmull[k]),
+                           keys[k + 1].inTangent.value_or(tangents.catmull[k + 1]));
+        case Interpolation::FiniteDifference:
+            return hermite(tangents.finite[k], tangents.finite[k + 1]);
+        case Interpolation::CatmullRom:
+            return hermite(tangents.catmull[k], tangents.catmull[k + 1]);
+        case Interpolation::Monotone:
+            return hermite(tangents.monotone[k], tangents.monotone[k + 1]);
+        case Interpolation::BSpline: {
+            // Uniform cubic B-spline over p[k-1] .. p[k+2] with phantom end points
+            const T q0 = k == a ? 2.0 * p0 - p1 : keys[k - 1].value;
+            const T q3 = k + 1 == b ? 2.0 * p1 - p0 : keys[k + 2].value;
+            return combineBasis(kBSplineBasis, q0, p0, p1, q3);
+        }
+        case Interpolation::Bezier: {
+            const T h1 = keys[k].handleOut.value_or(p0 + tangents.catmull[k] * (h / 3.0));
+            const T h2 = keys[k + 1].handleIn.value_or(p1 - tangents.catmull[k + 1] * (h / 3.0));
+            return combineBasis(kBezierBasis, p0, h1, h2, p1);
+        }
+    }
+    // Step, and any value outside the enumeration: the key's value until the next key
+    return {p0, T{}, T{}, T{}};
+}
+
 }  // namespace
 
 template <typename T>
@@ -96,162 +260,33 @@ Channel<T>::Channel(std::vector<Key<T>> keys, ChannelOptions options)
 
 template <typename T>
 void Channel<T>::build() {
-    // Validate the keys
-    if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
-    for (std::size_t i = 0; i < keys_.size(); ++i) {
-        const Key<T>& key = keys_[i];
-        if (!std::isfinite(key.time)) throw ChannelError("time is not finite", long(i));
-        if (!isFinite(key.value)) throw ChannelError("value is not finite", long(i));
-        for (const auto* extra : {&key.inTangent, &key.outTangent, &key.handleIn, &key.handleOut})
-            if (*extra && !isFinite(**extra))
-                throw ChannelError("tangent or handle is not finite", long(i));
-        if (i == 0) continue;
-        if (key.time < keys_[i - 1].time) {
-            std::ostringstream out;
-            out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
-            throw ChannelError(out.str(), long(i));
-        }
-        if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time) {
-            std::ostringstream out;
-            out << "three keys at time " << key.time << " (two make a jump, three are ambiguous)";
-            throw ChannelError(out.str(), long(i));
-        }
-    }
+    validateKeys(keys_);
 
+    // One cubic per segment of positive length. Each run of strictly increasing times is built on its
+    // own: jumps (equal times) separate runs, and tangent estimates and global splines stop at them
     const std::size_t count = keys_.size();
-    std::vector<T> secants(count, T{});
-    for (std::size_t k = 0; k + 1 < count; ++k) {
-        const double h = keys_[k + 1].time - keys_[k].time;
-        if (h > 0) secants[k] = (keys_[k + 1].value - keys_[k].value) / h;
-    }
-
-    // Build each run of strictly increasing times; jumps (equal times) separate runs. The tangent
-    // estimates are indexed by key: each run writes its own range before reading it
-    std::vector<T> catmull(count), finite(count), monotone(count);
-    std::size_t a = 0;
-    while (a < count) {
-        std::size_t b = a;
-        while (b + 1 < count && keys_[b + 1].time > keys_[b].time) ++b;
+    const std::vector<T> secants = secantSlopes(keys_);
+    TangentEstimates<T> tangents(count);
+    for (std::size_t a = 0; a < count;) {
+        const std::size_t b = runEnd(keys_, a);
         if (b > a) {
-            // Tangent estimates at every key of the run, one-sided at its ends
-            for (std::size_t k = a; k <= b; ++k) {
-                if (k == a) {
-                    catmull[k] = finite[k] = secants[a];
-                } else if (k == b) {
-                    catmull[k] = finite[k] = secants[b - 1];
-                } else {
-                    catmull[k] = (keys_[k + 1].value - keys_[k - 1].value) / (keys_[k + 1].time - keys_[k - 1].time);
-                    finite[k] = 0.5 * (secants[k - 1] + secants[k]);
-                }
-                // Fritsch-Carlson, step 1: no slope at a local extremum or flat neighbour
-                monotone[k] = finite[k];
-                if (k != a && k != b) {
-                    for (int c = 0; c < Components<T>::count; ++c) {
-                        const double left = Components<T>::at(secants[k - 1], c);
-                        const double right = Components<T>::at(secants[k], c);
-                        if (left * right <= 0) Components<T>::at(monotone[k], c) = 0;
-                    }
-                }
-            }
-            // Fritsch-Carlson, step 2: bring (alpha, beta) inside the circle of radius 3, per segment
-            for (std::size_t k = a; k < b; ++k) {
-                for (int c = 0; c < Components<T>::count; ++c) {
-                    const double d = Components<T>::at(secants[k], c);
-                    double& m0 = Components<T>::at(monotone[k], c);
-                    double& m1 = Components<T>::at(monotone[k + 1], c);
-                    if (d == 0) {
-                        m0 = m1 = 0;
-                        continue;
-                    }
-                    const double alpha = m0 / d, beta = m1 / d;
-                    const double radius2 = alpha * alpha + beta * beta;
-                    if (radius2 > 9) {
-                        const double tau = 3.0 / std::sqrt(radius2);
-                        m0 = tau * alpha * d;
-                        m1 = tau * beta * d;
-                    }
-                }
-            }
+            estimateTangents(keys_, a, b, secants, tangents);
             bool needsNatural = false;
             for (std::size_t k = a; k < b; ++k)
-                needsNatural |= keys_[k].interpolation.value_or(options_.interpolation) == Interpolation::Natural;
+                needsNatural |= segmentInterpolation(keys_[k], options_) == Interpolation::Natural;
             const std::vector<T> curvature =
                 needsNatural ? naturalSecondDerivatives(keys_, a, b, secants) : std::vector<T>();
-
             for (std::size_t k = a; k < b; ++k) {
-                const T& p0 = keys_[k].value;
-                const T& p1 = keys_[k + 1].value;
-                const double h = keys_[k + 1].time - keys_[k].time;
-                Cubic cubic{p0, T{}, T{}, T{}, 1.0 / h};
-                auto fromBasis = [&](const CubicBasis& basis, const T& q0, const T& q1, const T& q2, const T& q3) {
-                    const std::array<T, 4> c = combineBasis(basis, q0, q1, q2, q3);
-                    cubic.c0 = c[0];
-                    cubic.c1 = c[1];
-                    cubic.c2 = c[2];
-                    cubic.c3 = c[3];
-                };
-                auto hermite = [&](const T& m0, const T& m1) { fromBasis(kHermiteBasis, p0, p1, m0 * h, m1 * h); };
-                switch (keys_[k].interpolation.value_or(options_.interpolation)) {
-                    case Interpolation::Step:
-                        break;
-                    case Interpolation::Linear:
-                        cubic.c1 = p1 - p0;
-                        break;
-                    case Interpolation::Ease:
-                        cubic.c2 = 3.0 * (p1 - p0);
-                        cubic.c3 = -2.0 * (p1 - p0);
-                        break;
-                    case Interpolation::Natural: {
-                        const T& m0 = curvature[k - a];
-                        const T& m1 = curvature[k - a + 1];
-                        cubic.c1 = (p1 - p0) - h * h * (2.0 * m0 + m1) / 6.0;
-                        cubic.c2 = 0.5 * h * h * m0;
-                        cubic.c3 = h * h * (m1 - m0) / 6.0;
-                        break;
-                    }
-                    case Interpolation::Hermite:
-                        hermite(keys_[k].outTangent.value_or(catmull[k]), keys_[k + 1].inTangent.value_or(catmull[k + 1]));
-                        break;
-                    case Interpolation::FiniteDifference:
-                        hermite(finite[k], finite[k + 1]);
-                        break;
-                    case Interpolation::CatmullRom:
-                        hermite(catmull[k], catmull[k + 1]);
-                        break;
-                    case Interpolation::Monotone:
-                        hermite(monotone[k], monotone[k + 1]);
-                        break;
-                    case Interpolation::BSpline: {
-                        // Uniform cubic B-spline over p[k-1] .. p[k+2] with phantom end points
-                        const T q0 = k == a ? 2.0 * p0 - p1 : keys_[k - 1].value;
-                        const T q3 = k + 1 == b ? 2.0 * p1 - p0 : keys_[k + 2].value;
-                        fromBasis(kBSplineBasis, q0, p0, p1, q3);
-                        break;
-                    }
-                    case Interpolation::Bezier: {
-                        const T h1 = keys_[k].handleOut.value_or(p0 + catmull[k] * (h / 3.0));
-                        const T h2 = keys_[k + 1].handleIn.value_or(p1 - catmull[k + 1] * (h / 3.0));
-                        fromBasis(kBezierBasis, p0, h1, h2, p1);
-                        break;
-                    }
-                }
+                const std::array<T, 4> c =
+                    segmentCubic(keys_, a, b, k, segmentInterpolation(keys_[k], options_), tangents, curvature);
                 starts_.push_back(keys_[k].time);
-                cubics_.push_back(cubic);
+                cubics_.push_back({c[0], c[1], c[2], c[3], 1.0 / (keys_[k + 1].time - keys_[k].time)});
             }
         }
         a = b + 1;
     }
 
-    // Time index over the segments. bucketOf is monotone in t, so for t in bucket b every segment
-    // starting in an earlier bucket starts at or before t, and every one starting in a later bucket
-    // starts after it: the segment holding t is within [bucketStart_[b] - 1, bucketStart_[b + 1] - 1].
-    if (!starts_.empty()) {
-        const std::size_t buckets = starts_.size();
-        bucketScale_ = double(buckets) / (lastTime() - firstTime());
-        bucketStart_.assign(buckets + 1, 0);
-        for (double start : starts_) ++bucketStart_[bucketOf(start) + 1];
-        for (std::size_t b = 1; b <= buckets; ++b) bucketStart_[b] += bucketStart_[b - 1];
-    }
+    buildTimeIndex();
 
     // End values and slopes, used by hold and linear extrapolation
     start_ = {keys_.front().value, T{}};
@@ -265,6 +300,19 @@ void Channel<T>::build() {
     animated_ = false;
     for (const Key<T>& key : keys_) animated_ |= !equal(key.value, keys_.front().value);
     for (const Cubic& c : cubics_) animated_ |= !isZero(c.c1) || !isZero(c.c2) || !isZero(c.c3);
+}
+
+template <typename T>
+void Channel<T>::buildTimeIndex() {
+    // bucketOf is monotone in t, so for t in bucket b every segment starting in an earlier bucket starts
+    // at or before t, and every one starting in a later bucket starts after it: the segment holding t is
+    // within [bucketStart_[b] - 1, bucketStart_[b + 1] - 1]
+    if (starts_.empty()) return;
+    const std::size_t buckets = starts_.size();
+    bucketScale_ = double(buckets) / (lastTime() - firstTime());
+    bucketStart_.assign(buckets + 1, 0);
+    for (double start : starts_) ++bucketStart_[bucketOf(start) + 1];
+    for (std::size_t b = 1; b <= buckets; ++b) bucketStart_[b] += bucketStart_[b - 1];
 }
 
 template <typename T>

@@ -100,7 +100,10 @@ private:
         double invDuration;
     };
 
+    /// Validates the keys and builds the segments' cubics, the time index, the end samples and animated_.
     void build();
+    /// Builds bucketStart_ and bucketScale_ from starts_.
+    void buildTimeIndex();
     Sample<T> sampleInside(double t) const;
     Sample<T> sampleExtrapolated(double t, Extrapolation mode, bool before) const;
 
