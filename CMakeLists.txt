@@ -30,6 +30,7 @@ add_library(keyray_anim STATIC
   src/anim/channel.cpp
   src/anim/quaternion_channel.cpp
   src/anim/interpolation.cpp
+  src/anim/key_rules.cpp
 )
 target_include_directories(keyray_anim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(keyray_anim PUBLIC glm::glm)
@@ -82,6 +83,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/anim/test_channel.cpp
     tests/anim/test_channel_properties.cpp
     tests/anim/test_quaternion_channel.cpp
+    tests/anim/test_key_rules.cpp
   )
   target_link_libraries(test_anim PRIVATE keyray_anim GTest::gtest_main)
   gtest_discover_tests(test_anim DISCOVERY_TIMEOUT 60)

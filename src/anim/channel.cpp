@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 
 namespace keyray::anim {
 namespace {
@@ -54,7 +53,8 @@ bool equal(const T& a, const T& b) {
 /// completely before the next, so the error names the first offending key.
 template <typename T>
 void validateKeys(const std::vector<Key<T>>& keys) {
-    if (keys.empty()) throw ChannelError("a channel needs at least one key", -1);
+    checkKeyCount(keys.size());
+    const std::vector<double> times = keyTimes(keys);
     for (std::size_t i = 0; i < keys.size(); ++i) {
         const Key<T>& key = keys[i];
         if (!std::isfinite(key.time)) throw ChannelError("time is not finite", long(i));
@@ -62,17 +62,7 @@ void validateKeys(const std::vector<Key<T>>& keys) {
         for (const auto* extra : {&key.inTangent, &key.outTangent, &key.handleIn, &key.handleOut})
             if (*extra && !isFinite(**extra))
                 throw ChannelError("tangent or handle is not finite", long(i));
-        if (i == 0) continue;
-        if (key.time < keys[i - 1].time) {
-            std::ostringstream out;
-            out << "time " << key.time << " is before the previous key's time " << keys[i - 1].time;
-            throw ChannelError(out.str(), long(i));
-        }
-        if (i >= 2 && key.time == keys[i - 1].time && key.time == keys[i - 2].time) {
-            std::ostringstream out;
-            out << "three keys at time " << key.time << " (two make a jump, three are ambiguous)";
-            throw ChannelError(out.str(), long(i));
-        }
+        checkKeyTime(times, i);
     }
 }
 

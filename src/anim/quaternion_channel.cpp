@@ -1,9 +1,8 @@
-#include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
 
 namespace keyray::anim {
 namespace {
@@ -23,13 +22,14 @@ QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant
 
 QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
     : keys_(std::move(keys)), options_(options) {
-    if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
+    checkKeyCount(keys_.size());
     checkSupported(options_.interpolation, -1);
     for (Extrapolation mode : {options_.before, options_.after})
         if (mode == Extrapolation::Linear || mode == Extrapolation::CycleOffset)
             throw ChannelError("orientation channels support hold, cycle and pingpong extrapolation, not " +
                                    std::string(toString(mode)),
                                -1);
+    const std::vector<double> times = keyTimes(keys_);
     for (std::size_t i = 0; i < keys_.size(); ++i) {
         QuatKey& key = keys_[i];
         const long index = long(i);
@@ -39,14 +39,8 @@ QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
             throw ChannelError("quaternion is zero or not finite", index);
         key.value = key.value / norm;
         if (key.interpolation) checkSupported(*key.interpolation, index);
+        checkKeyTime(times, i);
         if (i == 0) continue;
-        if (key.time < keys_[i - 1].time) {
-            std::ostringstream out;
-            out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
-            throw ChannelError(out.str(), index);
-        }
-        if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time)
-            throw ChannelError("three keys at one time", index);
         // Shortest path: q and -q are the same rotation; keep neighbours in one hemisphere
         if (glm::dot(key.value, keys_[i - 1].value) < 0) key.value = -key.value;
         animated_ |= std::fabs(std::fabs(glm::dot(key.value, keys_[0].value)) - 1.0) > 1e-15;

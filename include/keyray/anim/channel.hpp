@@ -12,6 +12,7 @@
 /// be shared between threads.
 
 #include <keyray/anim/interpolation.hpp>
+#include <keyray/anim/key_rules.hpp>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -19,8 +20,6 @@
 
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 namespace keyray::anim {
@@ -44,22 +43,6 @@ template <typename T>
 struct Sample {
     T value{};
     T derivative{};
-};
-
-/// A channel could not be built from its keys. keyIndex names the offending key, or -1; what() is
-/// "key N: <detail>" when a key is named, else the detail alone.
-class ChannelError : public std::invalid_argument {
-public:
-    ChannelError(const std::string& detail, long keyIndex)
-        : std::invalid_argument(keyIndex >= 0 ? "key " + std::to_string(keyIndex) + ": " + detail : detail),
-          detail_(detail), keyIndex_(keyIndex) {}
-    long keyIndex() const { return keyIndex_; }
-    /// The message without the key prefix.
-    const std::string& detail() const { return detail_; }
-
-private:
-    std::string detail_;
-    long keyIndex_;
 };
 
 /// Options of a channel as a whole.

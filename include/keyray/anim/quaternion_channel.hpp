@@ -2,6 +2,7 @@
 /// \file
 /// Orientation channels: unit quaternion keys interpolated by spherical linear interpolation.
 
+#include <keyray/anim/channel.hpp>  // ChannelOptions, ChannelError
 #include <keyray/anim/interpolation.hpp>
 
 #include <glm/gtc/quaternion.hpp>
