@@ -197,6 +197,7 @@ std::array<T, 4> segmentCubic(const std::vector<Key<T>>& keys, std::size_t a, st
     auto hermite = [&](const T& m0, const T& m1) { return combineBasis(kHermiteBasis, p0, p1, m0 * h, m1 * h); };
     switch (kind) {
         case Interpolation::Step:
+        case Interpolation::kCount:
             break;
         case Interpolation::Linear:
             return {p0, p1 - p0, T{}, T{}};
@@ -228,7 +229,7 @@ std::array<T, 4> segmentCubic(const std::vector<Key<T>>& keys, std::size_t a, st
             return combineBasis(kBezierBasis, p0, h1, h2, p1);
         }
     }
-    // Step, and any value outside the enumeration: the key's value until the next key
+    // Step, and kCount or any other value that is not a kind: the key's value until the next key
     return {p0, T{}, T{}, T{}};
 }
 

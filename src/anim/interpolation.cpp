@@ -7,7 +7,11 @@
 namespace keyray::anim {
 namespace {
 
-constexpr std::array<std::pair<Interpolation, std::string_view>, 10> kInterpolationNames{{
+/// The scene-file names of an enumeration's values, entry i naming value i.
+template <typename Enum>
+using NameTable = std::array<std::pair<Enum, std::string_view>, std::size_t(Enum::kCount)>;
+
+constexpr NameTable<Interpolation> kInterpolationNames{{
     {Interpolation::Step, "step"},
     {Interpolation::Linear, "linear"},
     {Interpolation::Ease, "ease"},
@@ -20,7 +24,7 @@ constexpr std::array<std::pair<Interpolation, std::string_view>, 10> kInterpolat
     {Interpolation::Monotone, "monotone"},
 }};
 
-constexpr std::array<std::pair<Extrapolation, std::string_view>, 5> kExtrapolationNames{{
+constexpr NameTable<Extrapolation> kExtrapolationNames{{
     {Extrapolation::Hold, "hold"},
     {Extrapolation::Linear, "linear"},
     {Extrapolation::Cycle, "cycle"},
@@ -28,23 +32,34 @@ constexpr std::array<std::pair<Extrapolation, std::string_view>, 5> kExtrapolati
     {Extrapolation::PingPong, "pingpong"},
 }};
 
-template <typename Enum, std::size_t N>
-std::string_view nameOf(const std::array<std::pair<Enum, std::string_view>, N>& table, Enum value) {
-    for (const auto& [e, name] : table)
-        if (e == value) return name;
-    return "?";
+/// True when every entry i of \p table is value i with a name. A table has one entry per value before
+/// kCount: one more name than values does not compile, and a value without a name leaves an empty entry
+/// (value-initialised) at the end, which this rejects.
+template <typename Enum>
+constexpr bool namesEveryValueInOrder(const NameTable<Enum>& table) {
+    for (std::size_t i = 0; i < table.size(); ++i)
+        if (table[i].first != Enum(i) || table[i].second.empty()) return false;
+    return true;
 }
 
-template <typename Enum, std::size_t N>
-std::optional<Enum> parse(const std::array<std::pair<Enum, std::string_view>, N>& table,
-                          std::string_view text) {
+static_assert(namesEveryValueInOrder(kInterpolationNames), "every interpolation needs a name, in declaration order");
+static_assert(namesEveryValueInOrder(kExtrapolationNames), "every extrapolation needs a name, in declaration order");
+
+template <typename Enum>
+std::string_view nameOf(const NameTable<Enum>& table, Enum value) {
+    const auto index = std::size_t(value);
+    return index < table.size() ? table[index].second : "?";
+}
+
+template <typename Enum>
+std::optional<Enum> parse(const NameTable<Enum>& table, std::string_view text) {
     for (const auto& [e, name] : table)
         if (name == text) return e;
     return std::nullopt;
 }
 
-template <typename Enum, std::size_t N>
-std::vector<Enum> valuesOf(const std::array<std::pair<Enum, std::string_view>, N>& table) {
+template <typename Enum>
+std::vector<Enum> valuesOf(const NameTable<Enum>& table) {
     std::vector<Enum> values;
     for (const auto& entry : table) values.push_back(entry.first);
     return values;

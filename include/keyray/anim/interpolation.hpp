@@ -21,6 +21,7 @@ enum class Interpolation {
     BSpline,           ///< "bspline": uniform cubic B-spline, approximating (global)
     Bezier,            ///< "bezier": cubic Bezier with the keys' handles
     Monotone,          ///< "monotone": Hermite with Fritsch-Carlson limited tangents
+    kCount,            ///< not a kind: how many there are, for tables indexed by kind (add kinds above)
 };
 
 /// What a channel does before its first and after its last key.
@@ -30,17 +31,18 @@ enum class Extrapolation {
     Cycle,        ///< "cycle": repeat the keyed range
     CycleOffset,  ///< "cycle-offset": repeat, each repeat shifted by (last - first)
     PingPong,     ///< "pingpong": repeat forwards, then backwards
+    kCount,       ///< not a mode: how many there are, for tables indexed by mode (add modes above)
 };
 
-/// The scene-file name of an interpolation ("catmull-rom", ...).
+/// The scene-file name of an interpolation ("catmull-rom", ...); "?" for kCount or a value outside the enum.
 std::string_view toString(Interpolation interpolation);
-/// The scene-file name of an extrapolation ("cycle-offset", ...).
+/// The scene-file name of an extrapolation ("cycle-offset", ...); "?" for kCount or a value outside the enum.
 std::string_view toString(Extrapolation extrapolation);
 /// Parses a scene-file name; nullopt when it is not one.
 std::optional<Interpolation> parseInterpolation(std::string_view name);
 /// Parses a scene-file name; nullopt when it is not one.
 std::optional<Extrapolation> parseExtrapolation(std::string_view name);
-/// Every interpolation, in declaration order (for tests, benchmarks and help texts).
+/// Every interpolation, in declaration order, kCount left out (for tests, benchmarks and help texts).
 const std::vector<Interpolation>& allInterpolations();
 /// Every extrapolation, in declaration order.
 const std::vector<Extrapolation>& allExtrapolations();
