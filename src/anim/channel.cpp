@@ -179,12 +179,6 @@ std::vector<T> naturalSecondDerivatives(const std::vector<Key<T>>& keys, std::si
     return m;
 }
 
-/// The interpolation of the segment that starts at \p key.
-template <typename T>
-Interpolation segmentInterpolation(const Key<T>& key, const ChannelOptions& options) {
-    return key.interpolation.value_or(options.interpolation);
-}
-
 /// The power-basis coefficients c0..c3, in u = (t - t[k]) / (t[k+1] - t[k]), of the segment from key \p k
 /// to key k + 1 of the run [a, b], filled in by \p kind. \p curvature holds the run's natural-spline
 /// second derivatives (naturalSecondDerivatives) and is only read by a natural segment.

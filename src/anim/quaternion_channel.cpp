@@ -16,6 +16,9 @@ void checkSupported(Interpolation interpolation, long keyIndex) {
                        keyIndex);
 }
 
+/// The sample of an orientation that does not change.
+QuatSample constantSample(const glm::dquat& q) { return {q, {0, 0, 0, 0}}; }
+
 }  // namespace
 
 QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant, std::nullopt}}, {}) {}
@@ -51,16 +54,16 @@ QuatSample QuatChannel::sampleInside(double t) const {
     // upper_bound: the first key after t; the segment is [i, i + 1]
     const auto after = std::upper_bound(keys_.begin(), keys_.end(), t,
                                         [](double time, const QuatKey& key) { return time < key.time; });
-    if (after == keys_.end()) return {keys_.back().value, {0, 0, 0, 0}};
-    if (after == keys_.begin()) return {keys_.front().value, {0, 0, 0, 0}};
+    if (after == keys_.end()) return constantSample(keys_.back().value);
+    if (after == keys_.begin()) return constantSample(keys_.front().value);
     const QuatKey& k0 = *(after - 1);
     const QuatKey& k1 = *after;
     const double h = k1.time - k0.time;
     double u = (t - k0.time) / h;
     double du = 1.0 / h;  // du/dt
-    switch (k0.interpolation.value_or(options_.interpolation)) {
+    switch (segmentInterpolation(k0, options_)) {
         case Interpolation::Step:
-            return {k0.value, {0, 0, 0, 0}};
+            return constantSample(k0.value);
         case Interpolation::Ease:
             du *= 6.0 * u * (1.0 - u);
             u = u * u * (3.0 - 2.0 * u);
@@ -73,7 +76,7 @@ QuatSample QuatChannel::sampleInside(double t) const {
     const glm::dvec3 axisSin(delta.x, delta.y, delta.z);
     const double sinHalf = glm::length(axisSin);
     const double halfAngle = std::atan2(sinHalf, delta.w);
-    if (sinHalf < 1e-12) return {k0.value, {0, 0, 0, 0}};
+    if (sinHalf < 1e-12) return constantSample(k0.value);
     const glm::dvec3 axis = axisSin / sinHalf;
     const double a = halfAngle * u;
     const glm::dquat power(std::cos(a), axis * std::sin(a));

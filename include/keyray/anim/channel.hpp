@@ -52,6 +52,13 @@ struct ChannelOptions {
     Extrapolation after = Extrapolation::Hold;
 };
 
+/// The interpolation of the segment that starts at \p key (a Key or a QuatKey): the key's own, else the
+/// channel's.
+template <typename AnyKey>
+Interpolation segmentInterpolation(const AnyKey& key, const ChannelOptions& options) {
+    return key.interpolation.value_or(options.interpolation);
+}
+
 /// A key-framed channel of double, glm::dvec2, glm::dvec3 or glm::dvec4 values.
 ///
 /// Keys must be in non-decreasing time order. Two keys at one time are a jump: the left limit is the
