@@ -1,9 +1,8 @@
-#include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <string>
 
 namespace keyray::anim {
 namespace {
@@ -17,19 +16,23 @@ void checkSupported(Interpolation interpolation, long keyIndex) {
                        keyIndex);
 }
 
+/// The sample of an orientation that does not change.
+QuatSample constantSample(const glm::dquat& q) { return {q, {0, 0, 0, 0}}; }
+
 }  // namespace
 
 QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant, std::nullopt}}, {}) {}
 
 QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
     : keys_(std::move(keys)), options_(options) {
-    if (keys_.empty()) throw ChannelError("a channel needs at least one key", -1);
+    checkKeyCount(keys_.size());
     checkSupported(options_.interpolation, -1);
     for (Extrapolation mode : {options_.before, options_.after})
         if (mode == Extrapolation::Linear || mode == Extrapolation::CycleOffset)
             throw ChannelError("orientation channels support hold, cycle and pingpong extrapolation, not " +
                                    std::string(toString(mode)),
                                -1);
+    const std::vector<double> times = keyTimes(keys_);
     for (std::size_t i = 0; i < keys_.size(); ++i) {
         QuatKey& key = keys_[i];
         const long index = long(i);
@@ -39,14 +42,8 @@ QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
             throw ChannelError("quaternion is zero or not finite", index);
         key.value = key.value / norm;
         if (key.interpolation) checkSupported(*key.interpolation, index);
+        checkKeyTime(times, i);
         if (i == 0) continue;
-        if (key.time < keys_[i - 1].time) {
-            std::ostringstream out;
-            out << "time " << key.time << " is before the previous key's time " << keys_[i - 1].time;
-            throw ChannelError(out.str(), index);
-        }
-        if (i >= 2 && key.time == keys_[i - 1].time && key.time == keys_[i - 2].time)
-            throw ChannelError("three keys at one time", index);
         // Shortest path: q and -q are the same rotation; keep neighbours in one hemisphere
         if (glm::dot(key.value, keys_[i - 1].value) < 0) key.value = -key.value;
         animated_ |= std::fabs(std::fabs(glm::dot(key.value, keys_[0].value)) - 1.0) > 1e-15;
@@ -57,16 +54,16 @@ QuatSample QuatChannel::sampleInside(double t) const {
     // upper_bound: the first key after t; the segment is [i, i + 1]
     const auto after = std::upper_bound(keys_.begin(), keys_.end(), t,
                                         [](double time, const QuatKey& key) { return time < key.time; });
-    if (after == keys_.end()) return {keys_.back().value, {0, 0, 0, 0}};
-    if (after == keys_.begin()) return {keys_.front().value, {0, 0, 0, 0}};
+    if (after == keys_.end()) return constantSample(keys_.back().value);
+    if (after == keys_.begin()) return constantSample(keys_.front().value);
     const QuatKey& k0 = *(after - 1);
     const QuatKey& k1 = *after;
     const double h = k1.time - k0.time;
     double u = (t - k0.time) / h;
     double du = 1.0 / h;  // du/dt
-    switch (k0.interpolation.value_or(options_.interpolation)) {
+    switch (segmentInterpolation(k0, options_)) {
         case Interpolation::Step:
-            return {k0.value, {0, 0, 0, 0}};
+            return constantSample(k0.value);
         case Interpolation::Ease:
             du *= 6.0 * u * (1.0 - u);
             u = u * u * (3.0 - 2.0 * u);
@@ -79,7 +76,7 @@ QuatSample QuatChannel::sampleInside(double t) const {
     const glm::dvec3 axisSin(delta.x, delta.y, delta.z);
     const double sinHalf = glm::length(axisSin);
     const double halfAngle = std::atan2(sinHalf, delta.w);
-    if (sinHalf < 1e-12) return {k0.value, {0, 0, 0, 0}};
+    if (sinHalf < 1e-12) return constantSample(k0.value);
     const glm::dvec3 axis = axisSin / sinHalf;
     const double a = halfAngle * u;
     const glm::dquat power(std::cos(a), axis * std::sin(a));

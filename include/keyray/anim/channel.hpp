@@ -12,6 +12,7 @@
 /// be shared between threads.
 
 #include <keyray/anim/interpolation.hpp>
+#include <keyray/anim/key_rules.hpp>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -19,8 +20,6 @@
 
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 namespace keyray::anim {
@@ -46,28 +45,19 @@ struct Sample {
     T derivative{};
 };
 
-/// A channel could not be built from its keys. keyIndex names the offending key, or -1; what() is
-/// "key N: <detail>" when a key is named, else the detail alone.
-class ChannelError : public std::invalid_argument {
-public:
-    ChannelError(const std::string& detail, long keyIndex)
-        : std::invalid_argument(keyIndex >= 0 ? "key " + std::to_string(keyIndex) + ": " + detail : detail),
-          detail_(detail), keyIndex_(keyIndex) {}
-    long keyIndex() const { return keyIndex_; }
-    /// The message without the key prefix.
-    const std::string& detail() const { return detail_; }
-
-private:
-    std::string detail_;
-    long keyIndex_;
-};
-
 /// Options of a channel as a whole.
 struct ChannelOptions {
     Interpolation interpolation = Interpolation::Linear;
     Extrapolation before = Extrapolation::Hold;
     Extrapolation after = Extrapolation::Hold;
 };
+
+/// The interpolation of the segment that starts at \p key (a Key or a QuatKey): the key's own, else the
+/// channel's.
+template <typename AnyKey>
+Interpolation segmentInterpolation(const AnyKey& key, const ChannelOptions& options) {
+    return key.interpolation.value_or(options.interpolation);
+}
 
 /// A key-framed channel of double, glm::dvec2, glm::dvec3 or glm::dvec4 values.
 ///
@@ -100,7 +90,10 @@ private:
         double invDuration;
     };
 
+    /// Validates the keys and builds the segments' cubics, the time index, the end samples and animated_.
     void build();
+    /// Builds bucketStart_ and bucketScale_ from starts_.
+    void buildTimeIndex();
     Sample<T> sampleInside(double t) const;
     Sample<T> sampleExtrapolated(double t, Extrapolation mode, bool before) const;
 
