@@ -32,9 +32,9 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
     for (const scene::LightState& light : frame.lights)
         std::visit(
             [&](const auto& state) {
-                using Emitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
-                if constexpr (std::is_constructible_v<Emitter, decltype(state)>)
-                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0) lights_.push_back(Entry{Emitter(state), -1});
+                using KindEmitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
+                if constexpr (std::is_constructible_v<KindEmitter, decltype(state)>)
+                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0) lights_.push_back(Entry{KindEmitter(state), -1});
             },
             light);
     // Area lights and emissive objects: instances of the scene, both sampled and hit
@@ -46,9 +46,9 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
         if (instance.areaLight >= 0) {
             std::visit(
                 [&](const auto& state) {
-                    using Emitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
-                    if constexpr (std::is_constructible_v<Emitter, decltype(state), const glm::mat4&>)
-                        emitter.emplace(Emitter(state, instance.worldFromObject));
+                    using KindEmitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
+                    if constexpr (std::is_constructible_v<KindEmitter, decltype(state), const glm::mat4&>)
+                        emitter.emplace(KindEmitter(state, instance.worldFromObject));
                 },
                 frame.lights[std::size_t(instance.areaLight)]);
         } else {

@@ -286,13 +286,10 @@ KeyTime keyTime(const Loader& L, MapReader& key) {
 /// Key order, checked in the units the keys were written in before the channel sees them
 void checkKeyOrder(const Loader& L, const Node& keysNode, const std::string& keysPath, const std::vector<double>& times,
                    const std::vector<std::string>& labels) {
-    for (std::size_t i = 1; i < times.size(); ++i) {
-        const Node& item = *keysNode.items[i];
-        if (times[i] < times[i - 1])
-            L.fail(item, indexPath(keysPath, i), labels[i] + " is before the previous key's " + labels[i - 1]);
-        if (i >= 2 && times[i] == times[i - 1] && times[i] == times[i - 2])
-            L.fail(item, indexPath(keysPath, i), "three keys at " + labels[i] + " (two make a jump, three are ambiguous)");
-    }
+    // The channels own the rule; the loader names the keys in the file's own units
+    for (std::size_t i = 1; i < times.size(); ++i)
+        if (const std::optional<anim::KeyOrderProblem> problem = anim::keyOrderProblem(times, i))
+            L.fail(*keysNode.items[i], indexPath(keysPath, i), anim::keyOrderDetail(*problem, labels[i], labels[i - 1]));
 }
 
 bool isChannel(const Node& node) {
