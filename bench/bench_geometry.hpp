@@ -35,10 +35,9 @@ inline std::shared_ptr<scene::MeshData> uvSphere(float r, int n) {
 }
 
 inline scene::ShapeDesc meshShape(std::shared_ptr<scene::MeshData> mesh) {
-    scene::ShapeDesc shape;
-    shape.type = scene::ShapeType::Mesh;
+    shapes::Mesh shape;
     shape.mesh = std::move(mesh);
-    return shape;
+    return scene::ShapeDesc{shape};
 }
 
 }  // namespace keyray::bench

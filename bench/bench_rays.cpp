@@ -44,8 +44,7 @@ int main(int argc, char** argv) {
             s.objects.push_back(o);
         }
     scene::ObjectDesc ground;
-    ground.shape.type = scene::ShapeType::Plane;
-    ground.shape.size = glm::dvec3(100, 1, 100);
+    ground.shape.kind = shapes::Plane{};
     ground.position = scene::Vec3Channel(glm::dvec3(0, -0.5, 0));
     s.objects.push_back(ground);
 

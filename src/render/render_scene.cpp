@@ -18,17 +18,15 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 }
 
 scene::ShapeDesc unitQuad() {
-    scene::ShapeDesc s;
-    s.type = scene::ShapeType::Quad;
-    s.size = glm::dvec3(1);
-    return s;
+    shapes::Quad quad;
+    quad.size = glm::dvec3(1);
+    return scene::ShapeDesc{quad};
 }
 
 scene::ShapeDesc unitSphere() {
-    scene::ShapeDesc s;
-    s.type = scene::ShapeType::Sphere;
-    s.radius = 1;
-    return s;
+    shapes::Sphere sphere;
+    sphere.radius = 1;
+    return scene::ShapeDesc{sphere};
 }
 
 /// A ray from origin along direction for t in (0, tfar), with no hit yet
@@ -140,7 +138,7 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
 RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device) {
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        if (scene.objects[i].shape.type == scene::ShapeType::Empty) continue;  // a transform only
+        if (scene.objects[i].shape.isEmpty()) continue;  // a transform only
         Instance instance;
         instance.object = int(i);
         instance.prototype = addPrototype(scene.objects[i].shape);

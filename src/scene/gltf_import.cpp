@@ -149,7 +149,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         const tinygltf::Node& node = model.nodes[n];
         ObjectDesc o;
         o.name = prefix + "/" + (node.name.empty() ? "node" + std::to_string(n) : node.name);
-        o.shape.type = ShapeType::Empty;
+        o.shape.kind = shapes::Empty{};
         glm::dvec3 t(0), s(1);
         glm::dquat r(1, 0, 0, 0);
         if (node.matrix.size() == 16) {
@@ -197,9 +197,10 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             }
             ObjectDesc part;
             part.name = o.name + (mesh.primitives.size() > 1 ? "#" + std::to_string(p) : "#mesh");
-            part.shape.type = ShapeType::Mesh;
-            part.shape.file = path + "#" + std::to_string(node.mesh) + "." + std::to_string(p);
-            part.shape.mesh = built[p];
+            shapes::Mesh shape;
+            shape.file = path + "#" + std::to_string(node.mesh) + "." + std::to_string(p);
+            shape.mesh = built[p];
+            part.shape.kind = shape;
             part.parent = objectOfNode[int(n)];
             if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
                 const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;

@@ -527,7 +527,9 @@ Variant kindOf(const Loader& L, const Node& node, const std::string& path, const
     const std::string name = text(L, node, path);
     if (auto kind = makeKind<Variant>(name)) return *kind;
     std::vector<std::string_view> names;
-    forEachAlternative<Variant>([&](auto tag) { names.push_back(decltype(tag)::type::kName); });
+    forEachAlternative<Variant>([&](auto tag) {
+        if (!decltype(tag)::type::kName.empty()) names.push_back(decltype(tag)::type::kName);
+    });
     std::string message = "unknown " + what + " '" + name + "'";
     if (const auto s = closest(name, names)) message += " (did you mean '" + *s + "'?)";
     L.fail(node, path, message + "; expected one of " + join(names));
@@ -543,72 +545,69 @@ MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& 
     return m;
 }
 
+/// Reads one of a shape kind's fixed numbers, from the kind's own parameter list.
+template <typename K, typename T>
+void readShapeParam(const Loader& L, MapReader& map, K& shape, const shapes::ShapeParam<K, T>& param) {
+    const Node* n = param.required ? &map.require(param.name) : map.get(param.name);
+    if (!n) return;
+    const std::string p = map.path(param.name);
+    T& value = shape.*param.member;
+    if constexpr (std::is_same_v<T, double>) {
+        value = number(L, *n, p);
+        if (value <= 0) L.fail(*n, p, "expected a positive number, got " + n->text);
+    } else if constexpr (std::is_same_v<T, glm::dvec3>) {
+        if (n->kind == Kind::Scalar) {
+            value = glm::dvec3(number(L, *n, p));
+        } else if (param.type == shapes::ShapeParamType::Size2) {
+            const glm::dvec2 v = numbers<2>(L, *n, p);
+            value = glm::dvec3(v.x, 1, v.y);
+        } else {
+            value = vec3(L, *n, p);
+        }
+        for (int i = 0; i < 3; ++i)
+            if (value[i] <= 0) L.fail(*n, p, "sizes must be positive");
+    } else if constexpr (std::is_same_v<T, std::string>) {
+        value = L.resolve(text(L, *n, p));
+    } else {
+        static_assert(std::is_same_v<T, long>, "a shape parameter is a length, a size, a file or a count");
+        value = integer(L, *n, p, param.min);
+        if (value > param.max) L.fail(*n, p, "expected at most " + std::to_string(param.max) + ", got " + n->text);
+    }
+}
+
+/// The triangles of a shape read from a file, read once per file (and tessellation).
+template <typename K>
+void loadShapeMesh(const Loader& L, MapReader& map, K& shape) {
+    if constexpr (K::kSource != shapes::MeshSource::None) {
+        int tessellation = 0;
+        if constexpr (K::kSource == shapes::MeshSource::BezierPatches) tessellation = int(shape.tessellation);
+        auto& cached = L.meshes[{shape.file, tessellation}];
+        if (!cached) {
+            try {
+                cached = K::kSource == shapes::MeshSource::Obj ? loadObj(shape.file) : tessellate(readBezierPatches(shape.file), tessellation);
+            } catch (const Error& e) {
+                // Where in the scene the file was named, then what is wrong with it
+                const Node& file = *map.get("file");
+                std::ostringstream out;
+                out << L.name() << ':' << file.line << ':' << file.column << ": " << map.path("file") << ": " << e.what();
+                throw Error(e.kind(), out.str());
+            }
+        }
+        shape.mesh = cached;
+    }
+}
+
 ShapeDesc readShape(const Loader& L, const Node& node, const std::string& path) {
     MapReader map(L, node, path);
     ShapeDesc s;
-    s.type = choice<ShapeType>(L, map.require("type"), map.path("type"), "shape type",
-                               {{"sphere", ShapeType::Sphere}, {"box", ShapeType::Box}, {"plane", ShapeType::Plane},
-                                {"quad", ShapeType::Quad}, {"disk", ShapeType::Disk}, {"cylinder", ShapeType::Cylinder},
-                                {"mesh", ShapeType::Mesh}, {"bezier_patches", ShapeType::BezierPatches}});
-    auto positive = [&](std::string_view key, double& out) {
-        if (const Node* n = map.get(key)) {
-            out = number(L, *n, map.path(key));
-            if (out <= 0) L.fail(*n, map.path(key), "expected a positive number, got " + n->text);
-        }
-    };
-    auto positiveSize = [&](int count) {
-        const Node* n = map.get("size");
-        if (!n) return;
-        const std::string p = map.path("size");
-        if (n->kind == Kind::Scalar) {
-            s.size = glm::dvec3(number(L, *n, p));
-        } else if (count == 2) {
-            const glm::dvec2 v = numbers<2>(L, *n, p);
-            s.size = glm::dvec3(v.x, 1, v.y);
-        } else {
-            s.size = vec3(L, *n, p);
-        }
-        for (int i = 0; i < 3; ++i)
-            if (s.size[i] <= 0) L.fail(*n, p, "sizes must be positive");
-    };
-    switch (s.type) {
-        case ShapeType::Sphere:
-        case ShapeType::Disk: positive("radius", s.radius); break;
-        case ShapeType::Cylinder:
-            positive("radius", s.radius);
-            positive("height", s.height);
-            break;
-        case ShapeType::Box: positiveSize(3); break;
-        case ShapeType::Plane:
-            s.size = glm::dvec3(100, 1, 100);
-            positiveSize(2);
-            break;
-        case ShapeType::Quad: positiveSize(2); break;
-        case ShapeType::Mesh:
-        case ShapeType::BezierPatches: {
-            const Node& file = map.require("file");
-            s.file = L.resolve(text(L, file, map.path("file")));
-            if (s.type == ShapeType::BezierPatches)
-                if (const Node* n = map.get("tessellation")) {
-                    s.tessellation = int(integer(L, *n, map.path("tessellation"), 1));
-                    if (s.tessellation > 256) L.fail(*n, map.path("tessellation"), "expected at most 256, got " + n->text);
-                }
-            auto& cached = L.meshes[{s.file, s.type == ShapeType::Mesh ? 0 : s.tessellation}];
-            if (!cached) {
-                try {
-                    cached = s.type == ShapeType::Mesh ? loadObj(s.file) : tessellate(readBezierPatches(s.file), s.tessellation);
-                } catch (const Error& e) {
-                    // Where in the scene the file was named, then what is wrong with it
-                    std::ostringstream out;
-                    out << L.name() << ':' << file.line << ':' << file.column << ": " << map.path("file") << ": " << e.what();
-                    throw Error(e.kind(), out.str());
-                }
-            }
-            s.mesh = cached;
-            break;
-        }
-        case ShapeType::Empty: break;
-    }
+    s.kind = kindOf<shapes::ShapeKinds>(L, map.require("type"), map.path("type"), "shape type");
+    std::visit(
+        [&](auto& shape) {
+            using K = std::decay_t<decltype(shape)>;
+            std::apply([&](const auto&... param) { (readShapeParam(L, map, shape, param), ...); }, K::parameters());
+            loadShapeMesh(L, map, shape);
+        },
+        s.kind);
     map.finish();
     return s;
 }
@@ -659,7 +658,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     o.name = "object" + std::to_string(index);
     if (const Node* n = map.get("name")) o.name = text(L, *n, map.path("name"));
     if (const Node* n = map.get("shape")) o.shape = readShape(L, *n, map.path("shape"));
-    else o.shape.type = ShapeType::Empty;  // a transform only: a pivot for children (and for a glTF import)
+    else o.shape.kind = shapes::Empty{};  // a transform only: a pivot for children (and for a glTF import)
     if (const Node* n = map.get("material")) {
         if (n->kind == Kind::Map) {
             o.material = readMaterial(L, *n, map.path("material"), o.name);
@@ -676,7 +675,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
-    if (!map.get("material") && o.shape.mesh && o.shape.mesh->defaultColor) *o.material.color() = ColorChannel(*o.shape.mesh->defaultColor);
+    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh && mesh->defaultColor) *o.material.color() = ColorChannel(*mesh->defaultColor);
     optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) {
         ColorChannel* color = o.material.color();
         if (!color) L.fail(n, p, "a " + std::string(kindName(o.material.kind)) + " material has no colour to override");
@@ -702,8 +701,8 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     });
     if (const Node* n = map.get("parent")) parent = PendingName{n, map.path("parent"), text(L, *n, map.path("parent"))};
     if (const Node* n = map.get("gltf")) {
-        if (o.shape.type != ShapeType::Empty) L.fail(*n, path, "an object with 'gltf' holds the imported nodes: give it no 'shape'");
-        o.shape.file = L.resolve(text(L, *n, map.path("gltf")));  // imported when the object has its index
+        if (!o.shape.isEmpty()) L.fail(*n, path, "an object with 'gltf' holds the imported nodes: give it no 'shape'");
+        o.gltf = L.resolve(text(L, *n, map.path("gltf")));  // imported when the object has its index
     }
     map.finish();
     return o;
@@ -766,9 +765,7 @@ void readArray(const Loader& L, const Node& node, const std::string& path, std::
                     for (auto& key : keys) key.value *= grow;
                     o.scale = Vec3Channel(keys, base.scale.options());
                     // Shapes are centred on their origin: raise a taller element so that it keeps its base
-                    const double halfHeight = base.shape.type == ShapeType::Box ? base.shape.size.y / 2
-                                              : base.shape.type == ShapeType::Cylinder ? base.shape.height / 2
-                                              : base.shape.type == ShapeType::Sphere ? base.shape.radius : 0;
+                    const double halfHeight = std::visit([](const auto& shape) { return shape.halfHeight(); }, base.shape.kind);
                     offset.y += halfHeight * base.scale.value(0).y * (grow.y - 1);
                 }
                 o.position = shifted(base.position, offset);
@@ -911,9 +908,9 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
             parents.emplace_back();
             scene.objects.push_back(readObject(L, item, indexPath("objects", i), i, scene, parents.back()));
             nodes.push_back(&item);
-            if (scene.objects.back().shape.type == ShapeType::Empty && !scene.objects.back().shape.file.empty()) {
+            if (!scene.objects.back().gltf.empty()) {
                 // A glTF import: its nodes become children of this object
-                const std::string file = scene.objects.back().shape.file;
+                const std::string file = scene.objects.back().gltf;
                 const int importRoot = int(scene.objects.size()) - 1;
                 std::vector<ObjectDesc> imported;
                 try {

@@ -9,6 +9,12 @@
 namespace keyray::render {
 namespace {
 
+shapes::Sphere unitSphere() {
+    shapes::Sphere sphere;
+    sphere.radius = 1;
+    return sphere;
+}
+
 materials::Emissive emissive(const glm::dvec3& color, double intensity) {
     materials::Emissive e;
     e.color = scene::ColorChannel(color);
@@ -51,7 +57,7 @@ TEST(Furnace, DiffuseSphereInUniformEnvironmentReflectsAlbedoTimesEnvironment) {
     s.render.maxBounces = 8;
     s.environment.color = scene::ColorChannel(glm::dvec3(1.0, 0.5, 0.25));
     scene::ObjectDesc ball;
-    ball.shape.radius = 1;
+    ball.shape.kind = unitSphere();
     *ball.material.color() = scene::ColorChannel(glm::dvec3(0.8, 0.6, 0.4));
     s.objects.push_back(ball);
     const Film film = renderOnce(s);
@@ -70,8 +76,7 @@ TEST(Furnace, DiffusePlaneInUniformEnvironment) {
     s.render.maxBounces = 4;
     s.environment.color = scene::ColorChannel(glm::dvec3(2.0));
     scene::ObjectDesc plane;
-    plane.shape.type = scene::ShapeType::Plane;
-    plane.shape.size = glm::dvec3(100, 1, 100);
+    plane.shape.kind = shapes::Plane{};
     plane.rotation = scene::Vec3Channel(glm::dvec3(-90, 0, 0));  // facing the camera
     *plane.material.color() = scene::ColorChannel(glm::dvec3(0.5));
     s.objects.push_back(plane);
@@ -85,7 +90,7 @@ TEST(Furnace, DiffusePlaneUnderAPointLight) {
     s.render.maxBounces = 0;
     s.camera.position = scene::Vec3Channel(glm::dvec3(0, 3, -4));
     scene::ObjectDesc plane;
-    plane.shape.type = scene::ShapeType::Plane;
+    plane.shape.kind = shapes::Plane{};
     *plane.material.color() = scene::ColorChannel(glm::dvec3(0.5));
     s.objects.push_back(plane);
     lights::Point point;
@@ -118,8 +123,7 @@ SceneDesc planeUnder(double albedo) {
     s.render.spp = 256;
     s.camera.position = scene::Vec3Channel(glm::dvec3(0, 1, -4));
     scene::ObjectDesc plane;
-    plane.shape.type = scene::ShapeType::Plane;
-    plane.shape.size = glm::dvec3(100, 1, 100);
+    plane.shape.kind = shapes::Plane{};
     *plane.material.color() = scene::ColorChannel(glm::dvec3(albedo));
     s.objects.push_back(plane);
     return s;
@@ -140,7 +144,7 @@ TEST(Furnace, EmissiveScaledSphere) {
     // An emissive unit sphere scaled by 0.5 is still a sphere: sampled by the cone it subtends
     SceneDesc s = planeUnder(0.5);
     scene::ObjectDesc bulb;
-    bulb.shape.radius = 1;
+    bulb.shape.kind = unitSphere();
     bulb.scale = scene::Vec3Channel(glm::dvec3(0.5));
     bulb.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
     bulb.material.kind = emissive(glm::dvec3(1), 10.0);
@@ -172,8 +176,9 @@ TEST(Furnace, EmissiveQuadUnderNonUniformScaleIsSampledWithItsAreaJacobian) {
     const double h = 2, radiance = 10, albedo = 0.5;
     SceneDesc s = planeUnder(albedo);
     scene::ObjectDesc panel;
-    panel.shape.type = scene::ShapeType::Quad;
-    panel.shape.size = glm::dvec3(2, 1, 0.5);
+    shapes::Quad quad;
+    quad.size = glm::dvec3(2, 1, 0.5);
+    panel.shape.kind = quad;
     panel.scale = scene::Vec3Channel(glm::dvec3(0.5, 3, 2));
     panel.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
     panel.material.kind = emissive(glm::dvec3(1), radiance);

@@ -127,13 +127,13 @@ objects:
     EXPECT_EQ(s.objects[0].material.as<materials::Metal>()->roughness.value(0), 0.1);
     ASSERT_TRUE(s.objects[1].material.as<materials::Glass>());
     EXPECT_EQ(s.objects[1].material.as<materials::Glass>()->ior.value(0), 1.33);
-    EXPECT_EQ(s.objects[1].shape.size, glm::dvec3(1, 2, 3));
+    EXPECT_EQ(s.objects[1].shape.as<shapes::Box>()->size, glm::dvec3(1, 2, 3));
     EXPECT_TRUE(s.objects[2].material.as<materials::Metal>());
     EXPECT_EQ(s.objects[2].material.color()->value(0), glm::dvec3(1, 0, 0));
     EXPECT_EQ(s.objects[0].material.color()->value(0), glm::dvec3(0.9));  // the named material is untouched
     ASSERT_TRUE(s.objects[3].material.as<materials::Emissive>());
     EXPECT_EQ(s.objects[3].material.as<materials::Emissive>()->intensity.value(0), 5);
-    EXPECT_EQ(s.objects[4].shape.size, glm::dvec3(2, 1, 3));
+    EXPECT_EQ(s.objects[4].shape.as<shapes::Quad>()->size, glm::dvec3(2, 1, 3));
     EXPECT_TRUE(s.objects[4].material.as<materials::Diffuse>());
 }
 
@@ -217,7 +217,8 @@ objects:
   - {name: a, shape: &ball {type: sphere, radius: 2}, material: *base}
   - {name: b, shape: *ball}
 )");
-    EXPECT_EQ(s.objects[1].shape.radius, 2);
+    ASSERT_TRUE(s.objects[1].shape.as<shapes::Sphere>());
+    EXPECT_EQ(s.objects[1].shape.as<shapes::Sphere>()->radius, 2);
     EXPECT_EQ(s.objects[0].material.color()->value(0), glm::dvec3(0.5));
 }
 

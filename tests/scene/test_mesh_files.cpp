@@ -135,10 +135,10 @@ TEST(Loader, MeshShapesAreLoadedOnceAndNamedFilesChecked) {
                              "  - {name: b, shape: {type: mesh, file: cube.obj}, material: {color: [1, 1, 1]}}\n"
                              "  - {name: c, shape: {type: bezier_patches, file: ../../../scenes/teapot.bpt, tessellation: 4}}\n";
     const SceneDesc s = parseScene(yaml, "scene.yaml", kData);
-    EXPECT_EQ(s.objects[0].shape.mesh, s.objects[1].shape.mesh);  // one load, one prototype
+    EXPECT_EQ(s.objects[0].shape.mesh(), s.objects[1].shape.mesh());  // one load, one prototype
     EXPECT_EQ(s.objects[0].material.color()->value(0), glm::dvec3(0.9f, 0.5f, 0.1f));  // the .mtl colour
     EXPECT_EQ(s.objects[1].material.color()->value(0), glm::dvec3(1));
-    EXPECT_EQ(s.objects[2].shape.mesh->positions.size(), 32u * 25u);
+    EXPECT_EQ(s.objects[2].shape.mesh()->positions.size(), 32u * 25u);
     try {
         parseScene("keyray: 1\nobjects:\n  - {shape: {type: mesh, file: nope.obj}}\n", "scene.yaml", kData);
         FAIL();

@@ -141,13 +141,14 @@ void forEachAlternative(F&& f) {
     detail::forEachAlternative<Variant>(std::forward<F>(f), std::make_index_sequence<std::variant_size_v<Variant>>{});
 }
 
-/// The kind named \p name, default-constructed, or nullopt.
+/// The kind named \p name, default-constructed, or nullopt. Kinds with an empty name are not named in
+/// scene files.
 template <typename Variant>
 std::optional<Variant> makeKind(std::string_view name) {
     std::optional<Variant> out;
     forEachAlternative<Variant>([&](auto tag) {
         using K = typename decltype(tag)::type;
-        if (!out && K::kName == name) out.emplace(std::in_place_type<K>);
+        if (!out && !K::kName.empty() && K::kName == name) out.emplace(std::in_place_type<K>);
     });
     return out;
 }

@@ -7,6 +7,7 @@
 #include <keyray/anim/quaternion_channel.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
+#include <keyray/shapes/registry.hpp>
 
 #include <glm/vec3.hpp>
 
@@ -92,35 +93,26 @@ struct CameraDesc {
     PathRig path;
 };
 
-/// Triangles of a mesh shape in object space, checked when loaded (indices in range, numbers finite, no
-/// degenerate triangles). Shared by every object that uses the same file.
-struct MeshData {
-    std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;  ///< per vertex, unit; empty: flat shading
-    std::vector<unsigned> indices;   ///< three per triangle
-    bool twoSided = false;           ///< an open surface, shaded from both sides
-    std::size_t droppedTriangles = 0;  ///< degenerate triangles left out when the file was read
-    std::optional<glm::dvec3> defaultColor;  ///< the file's own diffuse colour (an OBJ's .mtl), if any
-    std::size_t triangleCount() const { return indices.size() / 3; }
-};
+using shapes::MeshData;
 
-enum class ShapeType { Empty, Sphere, Box, Plane, Quad, Disk, Cylinder, Mesh, BezierPatches };
-
-/// A shape in its own object space. Shapes are not animated; objects move, turn and scale them. An
-/// Empty is no shape at all: the object is only a transform, a pivot for its children.
+/// A shape in its own object space: one of the kinds in shapes/registry.hpp. Shapes are not animated;
+/// objects move, turn and scale them. An Empty is no shape at all: the object is only a transform.
 struct ShapeDesc {
-    ShapeType type = ShapeType::Sphere;
-    double radius = 0.5;            ///< sphere, disk, cylinder
-    glm::dvec3 size{1, 1, 1};       ///< box (x, y, z); plane and quad use x and z
-    double height = 1;              ///< cylinder, along y, centred on the origin
-    std::string file;               ///< mesh, bezier_patches: resolved path
-    int tessellation = 16;          ///< bezier_patches: quads per patch side
-    std::shared_ptr<const MeshData> mesh;  ///< mesh, bezier_patches: the triangles
+    shapes::ShapeKinds kind{shapes::Sphere{}};
 
-    bool operator==(const ShapeDesc& o) const {
-        return type == o.type && radius == o.radius && size == o.size && height == o.height && file == o.file &&
-               tessellation == o.tessellation && mesh == o.mesh;
+    template <typename K>
+    K* as() { return std::get_if<K>(&kind); }
+    template <typename K>
+    const K* as() const { return std::get_if<K>(&kind); }
+    bool isEmpty() const { return std::holds_alternative<shapes::Empty>(kind); }
+    /// The triangles read from the shape's file, or null for shapes built from numbers.
+    std::shared_ptr<const MeshData> mesh() const {
+        return std::visit([](const auto& k) -> std::shared_ptr<const MeshData> {
+            if constexpr (std::decay_t<decltype(k)>::kSource != shapes::MeshSource::None) return k.mesh;
+            else return nullptr;
+        }, kind);
     }
+    bool operator==(const ShapeDesc& o) const { return kind == o.kind; }
 };
 
 /// A material: one of the kinds in materials/registry.hpp, each with its own animatable parameters.
@@ -149,6 +141,7 @@ struct ObjectDesc {
     Vec3Channel scale{glm::dvec3(1)};
     ScalarChannel visible{1.0};              ///< visible where >= 0.5; step interpolated
     int parent = -1;                         ///< index into SceneDesc::objects
+    std::string gltf;                        ///< a glTF file whose nodes are imported as this empty's children
 };
 
 /// A light: one of the kinds in lights/registry.hpp.

@@ -1,0 +1,135 @@
+#pragma once
+/// \file
+/// Plain geometry shared by the shape kinds and the renderer: a mesh as read from a file, the triangle
+/// mesh or analytic sphere a shape is rendered as (its prototype), and small tessellation helpers.
+
+#include <keyray/core/math.hpp>
+
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace keyray::shapes {
+
+/// Triangles of a mesh file in object space, checked when loaded (indices in range, numbers finite, no
+/// degenerate triangles). Shared by every object that uses the same file.
+struct MeshData {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;  ///< per vertex, unit; empty: flat shading
+    std::vector<unsigned> indices;   ///< three per triangle
+    bool twoSided = false;           ///< an open surface, shaded from both sides
+    std::size_t droppedTriangles = 0;  ///< degenerate triangles left out when the file was read
+    std::optional<glm::dvec3> defaultColor;  ///< the file's own diffuse colour (an OBJ's .mtl), if any
+    std::size_t triangleCount() const { return indices.size() / 3; }
+};
+
+struct TriangleMesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;      ///< per vertex, unit
+    std::vector<unsigned> indices;       ///< three per triangle
+    bool twoSided = false;               ///< open surfaces (plane, quad, disk) are seen from both sides
+    std::size_t triangleCount() const { return indices.size() / 3; }
+};
+
+/// What a shape is rendered as, in object space; built once per distinct shape and instanced.
+struct Prototype {
+    bool sphere = false;  ///< analytic sphere of `radius` at the origin
+    float radius = 0;
+    TriangleMesh mesh;    ///< when not a sphere
+    /// Emitter sampling: cumulative object-space triangle areas (the last entry is the total).
+    std::vector<float> areaCdf;
+    float area() const {
+        if (sphere) return 4 * kPi * radius * radius;
+        return areaCdf.empty() ? 0 : areaCdf.back();
+    }
+};
+
+/// Fills in areaCdf from the mesh.
+inline void computeAreas(Prototype& p) {
+    p.areaCdf.clear();
+    float total = 0;
+    const TriangleMesh& m = p.mesh;
+    for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+        const glm::vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]], c = m.positions[m.indices[3 * t + 2]];
+        total += 0.5f * glm::length(glm::cross(b - a, c - a));
+        p.areaCdf.push_back(total);
+    }
+}
+
+/// A prototype of triangles, with its areas.
+inline Prototype meshPrototype(TriangleMesh mesh) {
+    Prototype p;
+    p.mesh = std::move(mesh);
+    computeAreas(p);
+    return p;
+}
+
+constexpr int kSegments = 64;  ///< disk and cylinder tessellation
+constexpr float kTwoPi = 2 * kPi;
+
+inline void addQuad(TriangleMesh& m, glm::vec3 a, glm::vec3 b, glm::vec3 c, glm::vec3 d, glm::vec3 n) {
+    const auto base = unsigned(m.positions.size());
+    for (const glm::vec3& p : {a, b, c, d}) {
+        m.positions.push_back(p);
+        m.normals.push_back(n);
+    }
+    for (unsigned i : {0u, 1u, 2u, 0u, 2u, 3u}) m.indices.push_back(base + i);
+}
+
+/// A two-sided rectangle in XZ centred on the origin, normal +Y.
+inline TriangleMesh quadMesh(float sx, float sz) {
+    TriangleMesh m;
+    const float x = sx / 2, z = sz / 2;
+    addQuad(m, {-x, 0, -z}, {-x, 0, z}, {x, 0, z}, {x, 0, -z}, {0, 1, 0});
+    m.twoSided = true;
+    return m;
+}
+
+/// A disk of kSegments triangles in the plane y, facing +Y (up) or -Y.
+inline void addDisk(TriangleMesh& m, float radius, float y, bool up) {
+    const auto centre = unsigned(m.positions.size());
+    const glm::vec3 n(0, up ? 1 : -1, 0);
+    m.positions.push_back({0, y, 0});
+    m.normals.push_back(n);
+    for (int i = 0; i < kSegments; ++i) {
+        const float a = kTwoPi * float(i) / kSegments;
+        m.positions.push_back({radius * std::cos(a), y, radius * std::sin(a)});
+        m.normals.push_back(n);
+    }
+    for (unsigned i = 0; i < unsigned(kSegments); ++i) {
+        const unsigned a = centre + 1 + i, b = centre + 1 + (i + 1) % unsigned(kSegments);
+        // counter-clockwise about the normal
+        if (up) m.indices.insert(m.indices.end(), {centre, b, a});
+        else m.indices.insert(m.indices.end(), {centre, a, b});
+    }
+}
+
+/// How the loader obtains a shape's triangles: none (built from its numbers), or read from its `file`.
+enum class MeshSource { None, Obj, BezierPatches };
+
+/// A shape's numbers are fixed (objects move, turn and scale shapes). What each must be:
+enum class ShapeParamType {
+    Length,  ///< a positive number
+    Size2,   ///< [x, z] (y stays 1) or one number for both; positive
+    Size3,   ///< [x, y, z] or one number for all; positive
+    File,    ///< a path, resolved against the scene's folder
+    Count,   ///< an integer in [min, max]
+};
+
+template <typename Owner, typename T>
+struct ShapeParam {
+    std::string_view name;
+    ShapeParamType type;
+    T Owner::*member;
+    std::string_view doc;
+    bool required = false;
+    long min = 0, max = 0;  ///< Count only
+};
+
+}  // namespace keyray::shapes
