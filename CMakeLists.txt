@@ -41,7 +41,6 @@ add_library(keyray_core STATIC
 )
 target_include_directories(keyray_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(keyray_core PUBLIC glm::glm)
-target_compile_definitions(keyray_core PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
 
 add_library(keyray_scene STATIC
   src/scene/yaml_document.cpp
@@ -145,3 +144,7 @@ if(KEYRAY_BUILD_BENCHMARKS)
   add_executable(bench_update bench/bench_update.cpp)
   target_link_libraries(bench_update PRIVATE keyray_render)
 endif()
+
+# --- The version header: generated, so that an installed keyray carries its version too ---
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/keyray/core/version.hpp @ONLY)
+target_include_directories(keyray_core PUBLIC ${PROJECT_BINARY_DIR}/include)

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/version.hpp>
 
 #include <exception>
 #include <ostream>

@@ -2,6 +2,8 @@
 
 #include "cli_runner.hpp"
 
+#include <keyray/core/version.hpp>
+
 #include <gtest/gtest.h>
 
 namespace keyray::cli {
