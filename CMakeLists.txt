@@ -31,7 +31,7 @@ add_library(keyray_anim STATIC
   src/anim/quaternion_channel.cpp
   src/anim/interpolation.cpp
 )
-target_include_directories(keyray_anim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(keyray_anim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_anim PUBLIC glm::glm)
 
 # --- One library per layer; the link dependencies are the layering (anim <- scene <- render; io uses
@@ -39,7 +39,7 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 add_library(keyray_core STATIC
   src/core/text.cpp
 )
-target_include_directories(keyray_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
 
 add_library(keyray_scene STATIC
@@ -145,6 +145,47 @@ if(KEYRAY_BUILD_BENCHMARKS)
   target_link_libraries(bench_update PRIVATE keyray_render)
 endif()
 
-# --- The version header: generated, so that an installed keyray carries its version too ---
+# =====================================================================================================
+# Installation and the CMake package (keep this block last; see README "Installing").
+# cmake --install build --prefix P installs bin/keyray, include/keyray/ (the whole tree, plus the
+# generated version.hpp), the static libraries, and lib/cmake/keyray/ for find_package(keyray CONFIG),
+# whose targets are keyray::core, ::anim, ::scene, ::render, ::io, ::cli and ::keyray (the program).
+# =====================================================================================================
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The version header: generated, so the installed package carries the version too
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/keyray/core/version.hpp @ONLY)
-target_include_directories(keyray_core PUBLIC ${PROJECT_BINARY_DIR}/include)
+target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+
+# The package's target names, usable in this build tree too (keyray::anim is keyray_anim). A new
+# layer library goes in this list and in cmake/keyrayConfig.cmake.in's table
+set(KEYRAY_LAYERS core anim scene render io cli)
+list(TRANSFORM KEYRAY_LAYERS PREPEND keyray_ OUTPUT_VARIABLE KEYRAY_LIBRARIES)
+foreach(layer IN LISTS KEYRAY_LAYERS)
+  add_library(keyray::${layer} ALIAS keyray_${layer})
+  set_target_properties(keyray_${layer} PROPERTIES EXPORT_NAME ${layer})
+endforeach()
+add_executable(keyray::keyray ALIAS keyray)
+
+set(KEYRAY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/keyray CACHE STRING
+    "Where the CMake package files are installed, relative to the prefix")
+
+install(TARGETS keyray EXPORT keyrayTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${KEYRAY_LIBRARIES}
+  EXPORT keyrayTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/keyray DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.inl")
+install(FILES ${PROJECT_BINARY_DIR}/include/keyray/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/keyray/core)
+
+# The static libraries' private dependencies are in the export as $<LINK_ONLY:...>: the package config
+# looks them up (per component) and recreates PkgConfig::OIIO, see cmake/keyrayConfig.cmake.in
+install(EXPORT keyrayTargets NAMESPACE keyray:: FILE keyrayTargets.cmake DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/keyrayConfig.cmake.in ${PROJECT_BINARY_DIR}/keyrayConfig.cmake
+  INSTALL_DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/keyrayConfig.cmake ${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake
+  DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
