@@ -189,3 +189,45 @@ configure_package_config_file(cmake/keyrayConfig.cmake.in ${PROJECT_BINARY_DIR}/
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/keyrayConfig.cmake ${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake
   DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+
+# package.install fills a fresh prefix with cmake --install; package.find_package builds an outside
+# project (tests/package/consumer/) linking keyray::anim alone, package.find_package_all one linking
+# keyray::cli. Paths come from this build's configure, so the tests run wherever the clone is.
+set(KEYRAY_INSTALL_DIRS ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_INSTALL_INCLUDEDIR} ${KEYRAY_INSTALL_CMAKEDIR})
+set(KEYRAY_INSTALL_DIRS_RELATIVE ON)
+foreach(dir IN LISTS KEYRAY_INSTALL_DIRS)
+  if(IS_ABSOLUTE "${dir}")
+    set(KEYRAY_INSTALL_DIRS_RELATIVE OFF)
+  endif()
+endforeach()
+if(KEYRAY_BUILD_TESTS AND NOT KEYRAY_INSTALL_DIRS_RELATIVE)
+  message(STATUS "An install folder is absolute: no package tests (they install into a temporary prefix)")
+elseif(KEYRAY_BUILD_TESTS)
+  set(package_test_dir ${PROJECT_BINARY_DIR}/package-test)
+  add_test(NAME package.install
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DPREFIX=${package_test_dir}/prefix -DCONFIG=$<CONFIG> -DVERSION=${PROJECT_VERSION}
+                   -DBINDIR=${CMAKE_INSTALL_BINDIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR} -DCMAKEDIR=${KEYRAY_INSTALL_CMAKEDIR}
+                   -DMANPAGE=${KEYRAY_INSTALLED_MAN_PAGE}
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/install.cmake)
+  set_tests_properties(package.install PROPERTIES FIXTURES_SETUP keyray_package TIMEOUT 120)
+
+  set(package_consumer_args
+      -DPREFIX=${package_test_dir}/prefix -DCMAKEDIR=${KEYRAY_INSTALL_CMAKEDIR}
+      -DSOURCE=${PROJECT_SOURCE_DIR}/tests/package/consumer -DGENERATOR=${CMAKE_GENERATOR}
+      -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_FLAGS=${CMAKE_CXX_FLAGS} -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+      -DCONFIG=$<CONFIG> -DVERSION=${PROJECT_VERSION})
+  add_test(NAME package.find_package
+           COMMAND ${CMAKE_COMMAND} ${package_consumer_args} -DBINARY=${package_test_dir}/anim -DWHOLE=OFF
+                   -DPROGRAM=spline_value "-DEXPECTED=linear 0:1 4:9 at 1: value 3 derivative 2"
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/consumer.cmake)
+  add_test(NAME package.find_package_all
+           COMMAND ${CMAKE_COMMAND} ${package_consumer_args} -DBINARY=${package_test_dir}/all -DWHOLE=ON
+                   -DPROGRAM=cli_version
+                   "-DEXPECTED=run: keyray ${PROJECT_VERSION} (exit 0); header: ${PROJECT_VERSION}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/consumer.cmake)
+  set_tests_properties(package.find_package package.find_package_all PROPERTIES
+                       FIXTURES_REQUIRED keyray_package TIMEOUT 120)
+endif()
