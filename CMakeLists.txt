@@ -82,6 +82,7 @@ add_library(keyray_cli STATIC
   src/cli/render_command.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
+  src/cli/help_command.cpp
 )
 target_link_libraries(keyray_cli PUBLIC keyray_render keyray_io CLI11::CLI11)
 
@@ -129,7 +130,7 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

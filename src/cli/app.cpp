@@ -42,6 +42,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         addEval(app),
         addPlot(app),
         addSplineDemo(app),
+        addHelp(app),
     };
 
     // CLI11 reports an unknown subcommand only as "a subcommand is required": name it instead

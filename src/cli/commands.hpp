@@ -57,5 +57,7 @@ Command addValidate(CLI::App& app);
 Command addEval(CLI::App& app);
 /// Adds `keyray plot`.
 Command addPlot(CLI::App& app);
+/// Adds `keyray help [TOPIC]` and `keyray help --man`; add it last, after the commands it describes.
+Command addHelp(CLI::App& app);
 
 }  // namespace keyray::cli
