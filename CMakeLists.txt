@@ -191,10 +191,38 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/keyrayConfig.cmake ${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake
   DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
 
+# The man page keyray.1, made by the keyray just built from its --help texts (keyray help --man)
+if(CMAKE_CROSSCOMPILING)
+  set(KEYRAY_MAN_PAGE_DEFAULT OFF)
+else()
+  set(KEYRAY_MAN_PAGE_DEFAULT ON)
+endif()
+option(KEYRAY_BUILD_MAN_PAGE "Generate and install keyray.1 (runs the built keyray)" ${KEYRAY_MAN_PAGE_DEFAULT})
+set(KEYRAY_INSTALLED_MAN_PAGE "")
+if(KEYRAY_BUILD_MAN_PAGE)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/keyray.1
+    COMMAND ${CMAKE_COMMAND} -DKEYRAY=$<TARGET_FILE:keyray> -DOUTPUT=${PROJECT_BINARY_DIR}/keyray.1
+            -P ${PROJECT_SOURCE_DIR}/cmake/keyray_man_page.cmake
+    DEPENDS keyray ${PROJECT_SOURCE_DIR}/cmake/keyray_man_page.cmake
+    COMMENT "Generating keyray.1 with keyray help --man"
+    VERBATIM)
+  add_custom_target(keyray_man_page ALL DEPENDS ${PROJECT_BINARY_DIR}/keyray.1)
+  install(FILES ${PROJECT_BINARY_DIR}/keyray.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  set(KEYRAY_INSTALLED_MAN_PAGE ${CMAKE_INSTALL_MANDIR}/man1/keyray.1)
+
+  find_program(KEYRAY_GROFF groff)
+  if(KEYRAY_BUILD_TESTS AND KEYRAY_GROFF)
+    add_test(NAME cli.man_page
+             COMMAND ${CMAKE_COMMAND} -DGROFF=${KEYRAY_GROFF} -DPAGE=${PROJECT_BINARY_DIR}/keyray.1
+                     -P ${PROJECT_SOURCE_DIR}/tests/cli/man_page_lint.cmake)
+  endif()
+endif()
+
 # package.install fills a fresh prefix with cmake --install; package.find_package builds an outside
 # project (tests/package/consumer/) linking keyray::anim alone, package.find_package_all one linking
 # keyray::cli. Paths come from this build's configure, so the tests run wherever the clone is.
-set(KEYRAY_INSTALL_DIRS ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_INSTALL_INCLUDEDIR} ${KEYRAY_INSTALL_CMAKEDIR})
+set(KEYRAY_INSTALL_DIRS ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_INSTALL_INCLUDEDIR} ${KEYRAY_INSTALL_CMAKEDIR}
+    ${CMAKE_INSTALL_MANDIR})
 set(KEYRAY_INSTALL_DIRS_RELATIVE ON)
 foreach(dir IN LISTS KEYRAY_INSTALL_DIRS)
   if(IS_ABSOLUTE "${dir}")
