@@ -7,11 +7,7 @@
 
 int main() {
     using namespace keyray::anim;
-    std::vector<Key<double>> keys(2);
-    keys[0].time = 0;
-    keys[0].value = 1;
-    keys[1].time = 4;
-    keys[1].value = 9;
+    const std::vector<Key<double>> keys{{0.0, 1.0}, {4.0, 9.0}};
     const ScalarChannel channel(keys, ChannelOptions{Interpolation::Linear, Extrapolation::Hold, Extrapolation::Hold});
     const Sample<double> s = channel.sample(1);
     std::cout << "linear 0:1 4:9 at 1: value " << s.value << " derivative " << s.derivative << '\n';
