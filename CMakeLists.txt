@@ -32,7 +32,7 @@ add_library(keyray_anim STATIC
   src/anim/interpolation.cpp
   src/anim/key_rules.cpp
 )
-target_include_directories(keyray_anim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(keyray_anim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_anim PUBLIC glm::glm)
 
 # --- One library per layer; the link dependencies are the layering (anim <- scene <- render; io uses
@@ -40,9 +40,8 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 add_library(keyray_core STATIC
   src/core/text.cpp
 )
-target_include_directories(keyray_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
-target_compile_definitions(keyray_core PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}")
 
 add_library(keyray_scene STATIC
   src/scene/yaml_document.cpp
@@ -84,6 +83,7 @@ add_library(keyray_cli STATIC
   src/cli/render_command.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
+  src/cli/help_command.cpp
 )
 target_link_libraries(keyray_cli PUBLIC keyray_render keyray_io CLI11::CLI11)
 
@@ -132,7 +132,7 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
@@ -146,4 +146,119 @@ if(KEYRAY_BUILD_BENCHMARKS)
   target_link_libraries(bench_rays PRIVATE keyray_render)
   add_executable(bench_update bench/bench_update.cpp)
   target_link_libraries(bench_update PRIVATE keyray_render)
+endif()
+
+# =====================================================================================================
+# Installation and the CMake package (keep this block last; see README "Installing").
+# cmake --install build --prefix P installs bin/keyray, include/keyray/ (the whole tree, plus the
+# generated version.hpp), the static libraries, and lib/cmake/keyray/ for find_package(keyray CONFIG),
+# whose targets are keyray::core, ::anim, ::scene, ::render, ::io, ::cli and ::keyray (the program).
+# =====================================================================================================
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# The version header: generated, so the installed package carries the version too
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/keyray/core/version.hpp @ONLY)
+target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
+
+# The package's target names, usable in this build tree too (keyray::anim is keyray_anim). A new
+# layer library goes in this list and in cmake/keyrayConfig.cmake.in's table
+set(KEYRAY_LAYERS core anim scene render io cli)
+list(TRANSFORM KEYRAY_LAYERS PREPEND keyray_ OUTPUT_VARIABLE KEYRAY_LIBRARIES)
+foreach(layer IN LISTS KEYRAY_LAYERS)
+  add_library(keyray::${layer} ALIAS keyray_${layer})
+  set_target_properties(keyray_${layer} PROPERTIES EXPORT_NAME ${layer})
+endforeach()
+add_executable(keyray::keyray ALIAS keyray)
+
+set(KEYRAY_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/keyray CACHE STRING
+    "Where the CMake package files are installed, relative to the prefix")
+
+install(TARGETS keyray EXPORT keyrayTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${KEYRAY_LIBRARIES}
+  EXPORT keyrayTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/keyray DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.inl")
+install(FILES ${PROJECT_BINARY_DIR}/include/keyray/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/keyray/core)
+
+# The static libraries' private dependencies are in the export as $<LINK_ONLY:...>: the package config
+# looks them up (per component) and recreates PkgConfig::OIIO, see cmake/keyrayConfig.cmake.in
+install(EXPORT keyrayTargets NAMESPACE keyray:: FILE keyrayTargets.cmake DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/keyrayConfig.cmake.in ${PROJECT_BINARY_DIR}/keyrayConfig.cmake
+  INSTALL_DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/keyrayConfig.cmake ${PROJECT_BINARY_DIR}/keyrayConfigVersion.cmake
+  DESTINATION ${KEYRAY_INSTALL_CMAKEDIR})
+
+# The man page keyray.1, made by the keyray just built from its --help texts (keyray help --man)
+if(CMAKE_CROSSCOMPILING)
+  set(KEYRAY_MAN_PAGE_DEFAULT OFF)
+else()
+  set(KEYRAY_MAN_PAGE_DEFAULT ON)
+endif()
+option(KEYRAY_BUILD_MAN_PAGE "Generate and install keyray.1 (runs the built keyray)" ${KEYRAY_MAN_PAGE_DEFAULT})
+set(KEYRAY_INSTALLED_MAN_PAGE "")
+if(KEYRAY_BUILD_MAN_PAGE)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/keyray.1
+    COMMAND ${CMAKE_COMMAND} -DKEYRAY=$<TARGET_FILE:keyray> -DOUTPUT=${PROJECT_BINARY_DIR}/keyray.1
+            -P ${PROJECT_SOURCE_DIR}/cmake/keyray_man_page.cmake
+    DEPENDS keyray ${PROJECT_SOURCE_DIR}/cmake/keyray_man_page.cmake
+    COMMENT "Generating keyray.1 with keyray help --man"
+    VERBATIM)
+  add_custom_target(keyray_man_page ALL DEPENDS ${PROJECT_BINARY_DIR}/keyray.1)
+  install(FILES ${PROJECT_BINARY_DIR}/keyray.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  set(KEYRAY_INSTALLED_MAN_PAGE ${CMAKE_INSTALL_MANDIR}/man1/keyray.1)
+
+  find_program(KEYRAY_GROFF groff)
+  if(KEYRAY_BUILD_TESTS AND KEYRAY_GROFF)
+    add_test(NAME cli.man_page
+             COMMAND ${CMAKE_COMMAND} -DGROFF=${KEYRAY_GROFF} -DPAGE=${PROJECT_BINARY_DIR}/keyray.1
+                     -P ${PROJECT_SOURCE_DIR}/tests/cli/man_page_lint.cmake)
+  endif()
+endif()
+
+# package.install fills a fresh prefix with cmake --install; package.find_package builds an outside
+# project (tests/package/consumer/) linking keyray::anim alone, package.find_package_all one linking
+# keyray::cli. Paths come from this build's configure, so the tests run wherever the clone is.
+set(KEYRAY_INSTALL_DIRS ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_INSTALL_INCLUDEDIR} ${KEYRAY_INSTALL_CMAKEDIR}
+    ${CMAKE_INSTALL_MANDIR})
+set(KEYRAY_INSTALL_DIRS_RELATIVE ON)
+foreach(dir IN LISTS KEYRAY_INSTALL_DIRS)
+  if(IS_ABSOLUTE "${dir}")
+    set(KEYRAY_INSTALL_DIRS_RELATIVE OFF)
+  endif()
+endforeach()
+if(KEYRAY_BUILD_TESTS AND NOT KEYRAY_INSTALL_DIRS_RELATIVE)
+  message(STATUS "An install folder is absolute: no package tests (they install into a temporary prefix)")
+elseif(KEYRAY_BUILD_TESTS)
+  set(package_test_dir ${PROJECT_BINARY_DIR}/package-test)
+  add_test(NAME package.install
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DPREFIX=${package_test_dir}/prefix -DCONFIG=$<CONFIG> -DVERSION=${PROJECT_VERSION}
+                   -DBINDIR=${CMAKE_INSTALL_BINDIR} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DINCLUDEDIR=${CMAKE_INSTALL_INCLUDEDIR} -DCMAKEDIR=${KEYRAY_INSTALL_CMAKEDIR}
+                   -DMANPAGE=${KEYRAY_INSTALLED_MAN_PAGE}
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/install.cmake)
+  set_tests_properties(package.install PROPERTIES FIXTURES_SETUP keyray_package TIMEOUT 120)
+
+  set(package_consumer_args
+      -DPREFIX=${package_test_dir}/prefix -DCMAKEDIR=${KEYRAY_INSTALL_CMAKEDIR}
+      -DSOURCE=${PROJECT_SOURCE_DIR}/tests/package/consumer -DGENERATOR=${CMAKE_GENERATOR}
+      -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_FLAGS=${CMAKE_CXX_FLAGS} -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+      -DCONFIG=$<CONFIG> -DVERSION=${PROJECT_VERSION})
+  add_test(NAME package.find_package
+           COMMAND ${CMAKE_COMMAND} ${package_consumer_args} -DBINARY=${package_test_dir}/anim -DWHOLE=OFF
+                   -DPROGRAM=spline_value "-DEXPECTED=linear 0:1 4:9 at 1: value 3 derivative 2"
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/consumer.cmake)
+  add_test(NAME package.find_package_all
+           COMMAND ${CMAKE_COMMAND} ${package_consumer_args} -DBINARY=${package_test_dir}/all -DWHOLE=ON
+                   -DPROGRAM=cli_version
+                   "-DEXPECTED=run: keyray ${PROJECT_VERSION} (exit 0); header: ${PROJECT_VERSION}"
+                   -P ${PROJECT_SOURCE_DIR}/tests/package/consumer.cmake)
+  set_tests_properties(package.find_package package.find_package_all PROPERTIES
+                       FIXTURES_REQUIRED keyray_package TIMEOUT 120)
 endif()
