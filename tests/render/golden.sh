@@ -17,5 +17,9 @@ rm -rf "$out"
 "$keyray" render "$here/scene.yaml" -o "$out/frame_####.$ext" --embree-isa sse4.2 --overwrite --quiet "${extra[@]}"
 # Renders are deterministic: on the same build the frames are bit-identical and any shading or spline
 # change moves far more than 0.02 % of the pixels by more than one 8-bit step
+# A case may name its own thresholds in a file `thresholds` (one line of compare options, with a
+# comment saying why)
+thresholds=(--fail 0.004 --failpercent 0.02 --hardfail 0.05)
+[ -f "$here/thresholds" ] && read -r -a thresholds < <(grep -v '^#' "$here/thresholds")
 "$keyray" compare "$out/frame_####.$ext" "$here/reference_####.$ext" \
-  --fail 0.004 --failpercent 0.02 --hardfail 0.05 --diff "$out/diff" --report "$out/report.html"
+  "${thresholds[@]}" --diff "$out/diff" --report "$out/report.html"
