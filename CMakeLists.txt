@@ -53,6 +53,7 @@ add_library(keyray_scene STATIC
   src/scene/camera_rigs.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
+  src/scene/reference.cpp
 )
 target_link_libraries(keyray_scene PUBLIC keyray_anim keyray_core PRIVATE yaml-cpp tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 
@@ -92,6 +93,11 @@ add_executable(keyray src/main.cpp)
 set_target_properties(keyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(keyray PRIVATE keyray_cli)
 
+# --- Prints the generated kind reference for scripts/update-docs.sh; a build tool, not installed ---
+add_executable(keyray_reference tools/keyray_reference.cpp)
+set_target_properties(keyray_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(keyray_reference PRIVATE keyray_scene)
+
 if(KEYRAY_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
@@ -112,6 +118,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_mesh_files.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
+    tests/scene/test_reference.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
