@@ -46,7 +46,10 @@ target_compile_definitions(keyray_core PUBLIC KEYRAY_VERSION="${PROJECT_VERSION}
 
 add_library(keyray_scene STATIC
   src/scene/yaml_document.cpp
+  src/scene/yaml_reader.cpp
+  src/scene/channel_reader.cpp
   src/scene/loader.cpp
+  src/scene/arrays.cpp
   src/scene/snapshot.cpp
   src/scene/channels.cpp
   src/scene/mesh_files.cpp

@@ -1,447 +1,27 @@
 #include <keyray/scene/loader.hpp>
 
-#include "yaml_document.hpp"
+#include "arrays.hpp"
+#include "channel_reader.hpp"
+#include "yaml_reader.hpp"
 
-#include <keyray/core/color.hpp>
 #include <keyray/core/error.hpp>
-#include <keyray/core/math.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/gltf_import.hpp>
 #include <keyray/scene/mesh_files.hpp>
 
 #include <algorithm>
-#include <cmath>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <map>
 #include <sstream>
 
 namespace keyray::scene {
-namespace {
 
 namespace fs = std::filesystem;
-using Node = YamlNode;
-using Kind = YamlNode::Kind;
 
-/// What a node is, for "got ..." in messages.
-std::string describe(const Node& node) {
-    switch (node.kind) {
-        case Kind::Null: return "nothing";
-        case Kind::Scalar: return node.plain ? node.text : "\"" + node.text + "\"";
-        case Kind::Sequence: return "a list of " + std::to_string(node.items.size());
-        case Kind::Map: return "a mapping";
-    }
-    return "?";
-}
-
-std::string join(const std::vector<std::string_view>& names) {
-    std::string out;
-    for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + std::string(names[i]);
-    return out;
-}
-
-/// The state of one load: the file name for messages, where relative paths resolve, and the frame
-/// rate and first frame that convert key frames to seconds.
-class Loader {
-public:
-    Loader(const std::string& name, const std::string& baseDirectory) : name_(name), base_(baseDirectory) {}
-
-    [[noreturn]] void fail(const Node& node, const std::string& path, const std::string& message) const {
-        std::ostringstream out;
-        out << name_ << ':' << node.line << ':' << node.column << ": ";
-        if (!path.empty()) out << path << ": ";
-        out << message;
-        throw Error(ErrorKind::Data, out.str());
-    }
-
-    const std::string& name() const { return name_; }
-
-    std::string resolve(const std::string& path) const {
-        const fs::path p(path);
-        return p.is_absolute() || base_.empty() ? p.lexically_normal().string() : (fs::path(base_) / p).lexically_normal().string();
-    }
-
-    RenderSettings render;
-    /// Mesh files read so far, by path and tessellation: each is read and built once
-    mutable std::map<std::pair<std::string, int>, std::shared_ptr<const MeshData>> meshes;
-
-private:
-    std::string name_;
-    std::string base_;
-};
-
-/// Reads one mapping: marks the keys asked for, so that finish() can refuse the rest.
-class MapReader {
-public:
-    MapReader(const Loader& loader, const Node& node, std::string path)
-        : loader_(loader), node_(node), path_(std::move(path)) {
-        if (node.kind != Kind::Map) loader.fail(node, path_, "expected a mapping, got " + describe(node));
-        for (std::size_t i = 0; i < node.entries.size(); ++i) {
-            const Node& key = *node.entries[i].first;
-            if (key.kind != Kind::Scalar) loader.fail(key, path_, "expected a key name, got " + describe(key));
-            for (std::size_t j = 0; j < i; ++j) {
-                const Node& earlier = *node.entries[j].first;
-                if (earlier.text == key.text)
-                    loader.fail(key, path_, "duplicate key '" + key.text + "' (first at line " + std::to_string(earlier.line) + ")");
-            }
-        }
-    }
-
-    const Node* get(std::string_view key) {
-        known_.push_back(key);
-        for (const auto& [k, v] : node_.entries)
-            if (k->text == key) return v;
-        return nullptr;
-    }
-
-    const Node& require(std::string_view key, const std::string& hint = "") {
-        const Node* value = get(key);
-        if (!value) loader_.fail(node_, path_, "missing required key '" + std::string(key) + "'" + hint);
-        return *value;
-    }
-
-    std::string path(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
-    const std::string& path() const { return path_; }
-    const Node& node() const { return node_; }
-
-    /// Refuses every key that was not asked for, suggesting a close known key.
-    void finish() const {
-        for (const auto& [key, value] : node_.entries) {
-            if (std::find(known_.begin(), known_.end(), key->text) != known_.end()) continue;
-            std::string message = "unknown key '" + key->text + "'";
-            if (const auto suggestion = closest(key->text, known_)) message += " (did you mean '" + *suggestion + "'?)";
-            loader_.fail(*key, path_, message);
-        }
-    }
-
-private:
-    const Loader& loader_;
-    const Node& node_;
-    std::string path_;
-    std::vector<std::string_view> known_;
-};
-
-std::string indexPath(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
-
-// --- Scalar values ---
-
-double number(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind == Kind::Scalar && node.plain) {
-        std::string lower = node.text;
-        std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        const std::string bare = lower.empty() || (lower[0] != '-' && lower[0] != '+') ? lower : lower.substr(1);
-        if (bare == ".nan" || bare == ".inf" || bare == "nan" || bare == "inf" || bare == "infinity")
-            L.fail(node, path, "expected a finite number, got " + node.text);
-        const char* begin = node.text.c_str();
-        char* end = nullptr;
-        const double value = std::strtod(begin, &end);
-        if (end != begin && *end == '\0') {
-            if (!std::isfinite(value)) L.fail(node, path, "expected a finite number, got " + node.text);
-            return value;
-        }
-    }
-    L.fail(node, path, "expected a number, got " + describe(node));
-}
-
-long integer(const Loader& L, const Node& node, const std::string& path, long minimum) {
-    const double value = number(L, node, path);
-    if (value != std::floor(value) || std::fabs(value) > 9e15) L.fail(node, path, "expected a whole number, got " + node.text);
-    if (value < double(minimum)) L.fail(node, path, "expected a whole number >= " + std::to_string(minimum) + ", got " + node.text);
-    return long(value);
-}
-
-bool boolean(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind == Kind::Scalar && node.plain) {
-        if (node.text == "true" || node.text == "True" || node.text == "TRUE") return true;
-        if (node.text == "false" || node.text == "False" || node.text == "FALSE") return false;
-    }
-    L.fail(node, path, "expected true or false, got " + describe(node));
-}
-
-std::string text(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind != Kind::Scalar) L.fail(node, path, "expected a string, got " + describe(node));
-    return node.text;
-}
-
-/// A name from a fixed set: a string, with a suggestion when it is close to one.
-template <typename Enum>
-Enum choice(const Loader& L, const Node& node, const std::string& path, const std::string& what,
-            const std::vector<std::pair<std::string_view, Enum>>& options) {
-    const std::string name = text(L, node, path);
-    std::vector<std::string_view> names;
-    for (const auto& [n, e] : options) {
-        if (n == name) return e;
-        names.push_back(n);
-    }
-    std::string message = "unknown " + what + " '" + name + "'";
-    if (const auto suggestion = closest(name, names)) message += " (did you mean '" + *suggestion + "'?)";
-    L.fail(node, path, message + "; expected one of " + join(names));
-}
-
-template <int N>
-glm::vec<N, double> numbers(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind != Kind::Sequence)
-        L.fail(node, path, "expected a list of " + std::to_string(N) + " numbers, got " + describe(node));
-    if (node.items.size() != std::size_t(N))
-        L.fail(node, path, "expected a list of " + std::to_string(N) + " numbers, got " + std::to_string(node.items.size()));
-    glm::vec<N, double> v;
-    for (int i = 0; i < N; ++i) v[i] = number(L, *node.items[std::size_t(i)], indexPath(path, std::size_t(i)));
-    return v;
-}
-
-glm::dvec3 vec3(const Loader& L, const Node& node, const std::string& path) { return numbers<3>(L, node, path); }
-
-/// A scale: one number for all three axes, or three.
-glm::dvec3 scaleValue(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind == Kind::Scalar) return glm::dvec3(number(L, node, path));
-    return vec3(L, node, path);
-}
-
-/// A colour: linear RGB as a list of 3 numbers, or an sRGB hex string "#rrggbb" / "#rgb".
-glm::dvec3 color(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind == Kind::Scalar && !node.text.empty() && node.text[0] == '#') {
-        const std::string hex = node.text.substr(1);
-        const bool shortForm = hex.size() == 3;
-        if ((hex.size() != 6 && !shortForm) || hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
-            L.fail(node, path, "expected a colour \"#rrggbb\", got " + describe(node));
-        glm::dvec3 c;
-        for (int i = 0; i < 3; ++i) {
-            const std::string digits = shortForm ? std::string(2, hex[std::size_t(i)]) : hex.substr(std::size_t(2 * i), 2);
-            c[i] = srgbToLinear(std::stoi(digits, nullptr, 16) / 255.0);
-        }
-        return c;
-    }
-    if (node.kind != Kind::Sequence)
-        L.fail(node, path, "expected a colour (a list of 3 numbers, linear RGB, or \"#rrggbb\"), got " + describe(node));
-    const glm::dvec3 c = vec3(L, node, path);
-    for (int i = 0; i < 3; ++i)
-        if (c[i] < 0) L.fail(*node.items[std::size_t(i)], indexPath(path, std::size_t(i)), "colour components must be >= 0");
-    return c;
-}
-
-/// Visibility: true or false (or 1 and 0).
-double visibility(const Loader& L, const Node& node, const std::string& path) {
-    if (node.kind == Kind::Scalar && node.plain && (node.text == "0" || node.text == "1")) return node.text == "1";
-    return boolean(L, node, path) ? 1.0 : 0.0;
-}
-
-// --- Channels ---
-
-anim::Interpolation interpolation(const Loader& L, const Node& node, const std::string& path) {
-    std::vector<std::pair<std::string_view, anim::Interpolation>> options;
-    for (anim::Interpolation kind : anim::allInterpolations()) options.emplace_back(anim::toString(kind), kind);
-    return choice(L, node, path, "interpolation", options);
-}
-
-anim::Extrapolation extrapolation(const Loader& L, const Node& node, const std::string& path) {
-    std::vector<std::pair<std::string_view, anim::Extrapolation>> options;
-    for (anim::Extrapolation mode : anim::allExtrapolations()) options.emplace_back(anim::toString(mode), mode);
-    return choice(L, node, path, "extrapolation", options);
-}
-
-/// Options shared by every channel mapping: interpolation and extrapolate (one mode, or [before, after]).
-anim::ChannelOptions channelOptions(const Loader& L, MapReader& map, anim::Interpolation defaultKind) {
-    anim::ChannelOptions options;
-    options.interpolation = defaultKind;
-    if (const Node* node = map.get("interpolation")) options.interpolation = interpolation(L, *node, map.path("interpolation"));
-    if (const Node* node = map.get("extrapolate")) {
-        const std::string path = map.path("extrapolate");
-        if (node->kind == Kind::Sequence) {
-            if (node->items.size() != 2) L.fail(*node, path, "expected a mode or a list of 2 modes [before, after], got " + std::to_string(node->items.size()));
-            options.before = extrapolation(L, *node->items[0], indexPath(path, 0));
-            options.after = extrapolation(L, *node->items[1], indexPath(path, 1));
-        } else {
-            options.before = options.after = extrapolation(L, *node, path);
-        }
-    }
-    return options;
-}
-
-/// The time of a key, in seconds from the first frame, and the factor that turns a slope per unit of
-/// the key's own time (frames or seconds) into one per second.
-struct KeyTime {
-    double seconds;
-    double slopeToPerSecond;
-    std::string label;  // "frame 5" or "time 0.2 s", for messages
-};
-
-std::string frameLabel(double frame) { return "frame " + formatNumber(frame); }
-std::string timeLabel(double seconds) { return "time " + formatNumber(seconds) + " s"; }
-
-KeyTime keyTime(const Loader& L, MapReader& key) {
-    const Node* frame = key.get("frame");
-    const Node* time = key.get("time");
-    if (frame && time) L.fail(*time, key.path(), "give either 'frame' or 'time', not both");
-    if (time) {
-        const double seconds = number(L, *time, key.path("time"));
-        return {seconds, 1.0, timeLabel(seconds)};
-    }
-    if (!frame) L.fail(key.node(), key.path(), "missing required key 'frame' (or 'time' in seconds)");
-    const double f = number(L, *frame, key.path("frame"));
-    return {L.render.timeOfFrame(f), L.render.fps, frameLabel(f)};
-}
-
-/// Key order, checked in the units the keys were written in before the channel sees them
-void checkKeyOrder(const Loader& L, const Node& keysNode, const std::string& keysPath, const std::vector<double>& times,
-                   const std::vector<std::string>& labels) {
-    // The channels own the rule; the loader names the keys in the file's own units
-    for (std::size_t i = 1; i < times.size(); ++i)
-        if (const std::optional<anim::KeyOrderProblem> problem = anim::keyOrderProblem(times, i))
-            L.fail(*keysNode.items[i], indexPath(keysPath, i), anim::keyOrderDetail(*problem, labels[i], labels[i - 1]));
-}
-
-bool isChannel(const Node& node) {
-    if (node.kind != Kind::Map) return false;
-    for (const auto& [k, v] : node.entries)
-        if (k->text == "keys") return true;
-    return false;
-}
-
-template <typename T>
-using ValueParser = std::function<T(const Loader&, const Node&, const std::string&)>;
-
-/// A constant (a plain value) or a channel (a mapping with keys, interpolation, extrapolate).
-template <typename T>
-anim::Channel<T> channel(const Loader& L, const Node& node, const std::string& path, const ValueParser<T>& parse,
-                         anim::Interpolation defaultKind = anim::Interpolation::Linear) {
-    if (!isChannel(node)) return anim::Channel<T>(parse(L, node, path));
-    MapReader map(L, node, path);
-    const anim::ChannelOptions options = channelOptions(L, map, defaultKind);
-    const Node& keysNode = map.require("keys");
-    const std::string keysPath = map.path("keys");
-    map.finish();
-    if (keysNode.kind != Kind::Sequence || keysNode.items.empty())
-        L.fail(keysNode, keysPath, "expected a list of keys, got " + describe(keysNode));
-
-    std::vector<anim::Key<T>> keys;
-    std::vector<double> times;
-    std::vector<std::string> labels;
-    for (std::size_t i = 0; i < keysNode.items.size(); ++i) {
-        const Node& item = *keysNode.items[i];
-        const std::string keyPath = indexPath(keysPath, i);
-        anim::Key<T> key;
-        if (item.kind == Kind::Sequence) {
-            if (item.items.size() != 2) L.fail(item, keyPath, "expected a key [frame, value], got a list of " + std::to_string(item.items.size()));
-            const double frame = number(L, *item.items[0], indexPath(keyPath, 0));
-            key.time = L.render.timeOfFrame(frame);
-            labels.push_back(frameLabel(frame));
-            key.value = parse(L, *item.items[1], indexPath(keyPath, 1));
-        } else if (item.kind == Kind::Map) {
-            MapReader k(L, item, keyPath);
-            const KeyTime time = keyTime(L, k);
-            key.time = time.seconds;
-            labels.push_back(time.label);
-            key.value = parse(L, k.require("value"), k.path("value"));
-            if (const Node* n = k.get("interpolation")) key.interpolation = interpolation(L, *n, k.path("interpolation"));
-            auto slope = [&](std::string_view name) -> std::optional<T> {
-                const Node* n = k.get(name);
-                if (!n) return std::nullopt;
-                return parse(L, *n, k.path(name)) * time.slopeToPerSecond;
-            };
-            if (auto both = slope("tangent")) key.inTangent = key.outTangent = both;
-            if (auto in = slope("in_tangent")) {
-                if (key.inTangent) L.fail(*k.get("in_tangent"), keyPath, "give either 'tangent' or 'in_tangent'/'out_tangent', not both");
-                key.inTangent = in;
-            }
-            if (auto out = slope("out_tangent")) {
-                if (key.outTangent && !key.inTangent) L.fail(*k.get("out_tangent"), keyPath, "give either 'tangent' or 'in_tangent'/'out_tangent', not both");
-                key.outTangent = out;
-            }
-            if (const Node* n = k.get("handle_in")) key.handleIn = parse(L, *n, k.path("handle_in"));
-            if (const Node* n = k.get("handle_out")) key.handleOut = parse(L, *n, k.path("handle_out"));
-            k.finish();
-        } else {
-            L.fail(item, keyPath, "expected a key: [frame, value] or a mapping with frame and value, got " + describe(item));
-        }
-        times.push_back(key.time);
-        keys.push_back(key);
-    }
-    checkKeyOrder(L, keysNode, keysPath, times, labels);
-    try {
-        return anim::Channel<T>(std::move(keys), options);
-    } catch (const anim::ChannelError& e) {
-        if (e.keyIndex() < 0) L.fail(node, path, e.detail());
-        L.fail(*keysNode.items[std::size_t(e.keyIndex())], indexPath(keysPath, std::size_t(e.keyIndex())), e.detail());
-    }
-}
-
-const ValueParser<double> kNumber = number;
-const ValueParser<glm::dvec3> kVec3 = vec3;
-const ValueParser<glm::dvec3> kColor = color;
-
-ScalarChannel scalarChannel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kNumber); }
-Vec2Channel channel2(const Loader& L, const Node& node, const std::string& path) { return channel<glm::dvec2>(L, node, path, numbers<2>); }
-Vec3Channel vec3Channel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kVec3); }
-ColorChannel colorChannel(const Loader& L, const Node& node, const std::string& path) { return channel(L, node, path, kColor); }
-
-/// Checks that every key of a scalar channel lies in [lo, hi].
-void checkRange(const Loader& L, const Node& node, const std::string& path, const ScalarChannel& c, double lo, double hi,
-                const std::string& what) {
-    for (const auto& key : c.keys())
-        if (!(key.value >= lo && key.value <= hi)) {
-            std::ostringstream out;
-            out << "expected " << what << ", got " << key.value;
-            L.fail(node, path, out.str());
-        }
-}
-
-template <typename Assign>
-void optionalChannel(const Loader&, MapReader& map, std::string_view key, Assign assign) {
-    if (const Node* node = map.get(key)) assign(*node, map.path(key));
-}
-
-QuatChannel orientationChannel(const Loader& L, const Node& node, const std::string& path) {
-    auto quat = [&](const Node& n, const std::string& p) {
-        const glm::dvec4 q = numbers<4>(L, n, p);
-        return glm::dquat(q[0], q[1], q[2], q[3]);  // [w, x, y, z]
-    };
-    try {
-        if (!isChannel(node)) return QuatChannel(quat(node, path));
-        MapReader map(L, node, path);
-        const anim::ChannelOptions options = channelOptions(L, map, anim::Interpolation::Linear);
-        const Node& keysNode = map.require("keys");
-        map.finish();
-        if (keysNode.kind != Kind::Sequence || keysNode.items.empty())
-            L.fail(keysNode, map.path("keys"), "expected a list of keys, got " + describe(keysNode));
-        std::vector<anim::QuatKey> keys;
-        std::vector<double> times;
-        std::vector<std::string> labels;
-        for (std::size_t i = 0; i < keysNode.items.size(); ++i) {
-            const Node& item = *keysNode.items[i];
-            const std::string keyPath = indexPath(map.path("keys"), i);
-            anim::QuatKey key;
-            if (item.kind == Kind::Sequence && item.items.size() == 2) {
-                const double frame = number(L, *item.items[0], indexPath(keyPath, 0));
-                key.time = L.render.timeOfFrame(frame);
-                labels.push_back(frameLabel(frame));
-                key.value = quat(*item.items[1], indexPath(keyPath, 1));
-            } else if (item.kind == Kind::Map) {
-                MapReader k(L, item, keyPath);
-                const KeyTime time = keyTime(L, k);
-                key.time = time.seconds;
-                labels.push_back(time.label);
-                key.value = quat(k.require("value"), k.path("value"));
-                if (const Node* n = k.get("interpolation")) key.interpolation = interpolation(L, *n, k.path("interpolation"));
-                k.finish();
-            } else {
-                L.fail(item, keyPath, "expected a key: [frame, [w, x, y, z]] or a mapping with frame and value, got " + describe(item));
-            }
-            times.push_back(key.time);
-            keys.push_back(key);
-        }
-        checkKeyOrder(L, keysNode, map.path("keys"), times, labels);
-        try {
-            return QuatChannel(std::move(keys), options);
-        } catch (const anim::ChannelError& e) {
-            if (e.keyIndex() < 0) L.fail(node, path, e.detail());
-            L.fail(*keysNode.items[std::size_t(e.keyIndex())], indexPath(map.path("keys"), std::size_t(e.keyIndex())), e.detail());
-        }
-    } catch (const anim::ChannelError& e) {
-        L.fail(node, path, e.detail());
-    }
-}
+namespace loading {
+namespace {
 
 // --- Sections ---
 
@@ -451,14 +31,13 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (!node) return;
     MapReader map(L, *node, "render");
     if (const Node* n = map.get("resolution")) {
-        const glm::dvec2 size = numbers<2>(L, *n, map.path("resolution"));
+        numbers<2>(L, *n, map.path("resolution"));  // checks that it is a list of 2 numbers
         for (int i = 0; i < 2; ++i) {
             const Node& item = *n->items[std::size_t(i)];
             const long v = integer(L, item, indexPath(map.path("resolution"), std::size_t(i)), 1);
             if (v > 32768) L.fail(item, indexPath(map.path("resolution"), std::size_t(i)), "expected at most 32768 pixels, got " + item.text);
             (i == 0 ? r.width : r.height) = int(v);
         }
-        (void)size;
     }
     if (const Node* n = map.get("frames")) {
         const std::string path = map.path("frames");
@@ -489,48 +68,6 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
     if (const Node* n = map.get("exposure")) r.exposure = number(L, *n, map.path("exposure"));
     map.finish();
-}
-
-/// Reads every parameter of a kind that \p map gives, from the kind's own parameter list.
-template <typename K>
-void readParams(const Loader& L, MapReader& map, K& kind) {
-    const Node* direction = nullptr;
-    forEachParam<K>([&](const auto& param) {
-        optionalChannel(L, map, param.name, [&](const Node& n, const std::string& p) {
-            auto& channel = kind.*param.member;
-            using C = std::decay_t<decltype(channel)>;
-            if constexpr (std::is_same_v<C, ScalarChannel>) {
-                channel = scalarChannel(L, n, p);
-                if (param.range) checkRange(L, n, p, channel, param.range->min, param.range->max, std::string(param.range->expected));
-            } else if constexpr (std::is_same_v<C, Vec2Channel>) {
-                channel = channel2(L, n, p);
-                if (param.range)
-                    for (const auto& key : channel.keys())
-                        for (int i = 0; i < 2; ++i)
-                            if (!(key.value[i] >= param.range->min && key.value[i] <= param.range->max))
-                                L.fail(n, p, "expected " + std::string(param.range->expected) + ", got " + formatNumber(key.value[i]));
-            } else if constexpr (std::is_same_v<C, std::optional<Vec3Channel>>) {
-                // A target replaces the direction: the two together are a contradiction
-                if (direction) L.fail(n, map.path(), "give either 'direction' or 'target', not both");
-                channel = vec3Channel(L, n, p);
-            } else {
-                if (param.type == ParamType::Direction) direction = &n;
-                channel = param.type == ParamType::Color ? colorChannel(L, n, p) : vec3Channel(L, n, p);
-            }
-        });
-    });
-}
-
-/// The kind named by \p node (one of \p Variant's alternatives), default-constructed.
-template <typename Variant>
-Variant kindOf(const Loader& L, const Node& node, const std::string& path, const std::string& what) {
-    const std::string name = text(L, node, path);
-    if (auto kind = makeKind<Variant>(name)) return *kind;
-    std::vector<std::string_view> names;
-    forEachAlternative<Variant>([&](auto tag) { names.push_back(decltype(tag)::type::kName); });
-    std::string message = "unknown " + what + " '" + name + "'";
-    if (const auto s = closest(name, names)) message += " (did you mean '" + *s + "'?)";
-    L.fail(node, path, message + "; expected one of " + join(names));
 }
 
 MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& path, const std::string& name) {
@@ -644,13 +181,7 @@ EnvironmentDesc readEnvironment(const Loader& L, const Node& node) {
     return env;
 }
 
-/// Where each object's parent and the camera's look_at target were named, resolved once all objects
-/// are read.
-struct PendingName {
-    const Node* node;
-    std::string path;
-    std::string name;
-};
+}  // namespace
 
 ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path, std::size_t index,
                       const SceneDesc& scene, std::optional<PendingName>& parent) {
@@ -709,76 +240,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     return o;
 }
 
-/// The channel with every key value (and handle) moved by \p offset
-Vec3Channel shifted(const Vec3Channel& channel, const glm::dvec3& offset) {
-    std::vector<anim::Key<glm::dvec3>> keys = channel.keys();
-    for (auto& key : keys) {
-        key.value += offset;
-        if (key.handleIn) *key.handleIn += offset;
-        if (key.handleOut) *key.handleOut += offset;
-    }
-    return Vec3Channel(keys, channel.options());
-}
-
-/// `- array: {count, spacing, origin, seed, scale_jitter, colors}` with `object: {...}`: the object
-/// repeated on a grid. Elements are named NAME_I_J_K; jitter and colours are drawn from the seed.
-void readArray(const Loader& L, const Node& node, const std::string& path, std::size_t index, const SceneDesc& scene,
-               std::vector<ObjectDesc>& out, std::vector<std::optional<PendingName>>& parents, std::vector<const Node*>& nodes) {
-    MapReader item(L, node, path);
-    MapReader a(L, item.require("array"), item.path("array"));
-    glm::dvec3 count(1), spacing(1), origin(0), jitter(0);
-    if (const Node* n = a.get("count")) {
-        count = vec3(L, *n, a.path("count"));
-        for (int i = 0; i < 3; ++i)
-            if (count[i] < 1 || count[i] != std::floor(count[i]) || count[i] > 1000)
-                L.fail(*n->items[std::size_t(i)], indexPath(a.path("count"), std::size_t(i)), "expected a whole number from 1 to 1000");
-        if (count.x * count.y * count.z > 100000) L.fail(*n, a.path("count"), "more than 100,000 elements");
-    }
-    if (const Node* n = a.get("spacing")) spacing = vec3(L, *n, a.path("spacing"));
-    if (const Node* n = a.get("origin")) origin = vec3(L, *n, a.path("origin"));
-    else origin = -0.5 * (count - 1.0) * spacing;  // centred on the origin
-    std::uint64_t seed = 0;
-    if (const Node* n = a.get("seed")) seed = std::uint64_t(integer(L, *n, a.path("seed"), 0));
-    if (const Node* n = a.get("scale_jitter")) jitter = vec3(L, *n, a.path("scale_jitter"));
-    std::vector<glm::dvec3> colors;
-    if (const Node* n = a.get("colors")) {
-        if (n->kind != Kind::Sequence || n->items.empty()) L.fail(*n, a.path("colors"), "expected a list of colours, got " + describe(*n));
-        for (std::size_t i = 0; i < n->items.size(); ++i) colors.push_back(color(L, *n->items[i], indexPath(a.path("colors"), i)));
-    }
-    a.finish();
-    std::optional<PendingName> parent;
-    const Node& templateNode = item.require("object");
-    const ObjectDesc base = readObject(L, templateNode, item.path("object"), index, scene, parent);
-    item.finish();
-    auto random = [&](std::uint64_t i, std::uint64_t salt) {  // SplitMix64 of (seed, element, salt), in [0, 1)
-        return unitInterval(splitMix64Finalize(seed * 0x9e3779b97f4a7c15ull + i * 0xbf58476d1ce4e5b9ull + salt * 0x94d049bb133111ebull + 1));
-    };
-    std::uint64_t element = 0;
-    for (int i = 0; i < int(count.x); ++i)
-        for (int j = 0; j < int(count.y); ++j)
-            for (int k = 0; k < int(count.z); ++k, ++element) {
-                ObjectDesc o = base;
-                o.name = base.name + "_" + std::to_string(i) + "_" + std::to_string(j) + "_" + std::to_string(k);
-                glm::dvec3 offset = origin + glm::dvec3(i, j, k) * spacing;
-                if (jitter != glm::dvec3(0)) {
-                    const glm::dvec3 grow(1 + jitter.x * random(element, 1), 1 + jitter.y * random(element, 2), 1 + jitter.z * random(element, 3));
-                    std::vector<anim::Key<glm::dvec3>> keys = base.scale.keys();
-                    for (auto& key : keys) key.value *= grow;
-                    o.scale = Vec3Channel(keys, base.scale.options());
-                    // Shapes are centred on their origin: raise a taller element so that it keeps its base
-                    const double halfHeight = base.shape.type == ShapeType::Box ? base.shape.size.y / 2
-                                              : base.shape.type == ShapeType::Cylinder ? base.shape.height / 2
-                                              : base.shape.type == ShapeType::Sphere ? base.shape.radius : 0;
-                    offset.y += halfHeight * base.scale.value(0).y * (grow.y - 1);
-                }
-                o.position = shifted(base.position, offset);
-                if (!colors.empty())
-                    if (ColorChannel* color = o.material.color()) *color = ColorChannel(colors[std::size_t(random(element, 4) * double(colors.size()))]);
-                out.push_back(std::move(o));
-                parents.push_back(parent);
-                nodes.push_back(&node);
-            }
-}
+namespace {
 
 /// Resolves an object name, with a suggestion when it is close to one.
 int resolveObject(const Loader& L, const SceneDesc& scene, const PendingName& pending) {
@@ -865,6 +327,10 @@ void checkUniqueNames(const Loader& L, const Node& listNode, const std::string& 
 }
 
 }  // namespace
+}  // namespace loading
+
+using namespace loading;
+
 
 SceneDesc parseScene(const std::string& source, const std::string& name, const std::string& baseDirectory) {
     const YamlDocument document(source, name);
