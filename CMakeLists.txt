@@ -45,7 +45,10 @@ target_link_libraries(keyray_core PUBLIC glm::glm)
 
 add_library(keyray_scene STATIC
   src/scene/yaml_document.cpp
+  src/scene/yaml_reader.cpp
+  src/scene/channel_reader.cpp
   src/scene/loader.cpp
+  src/scene/arrays.cpp
   src/scene/snapshot.cpp
   src/scene/channels.cpp
   src/scene/mesh_files.cpp
