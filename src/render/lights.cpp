@@ -17,9 +17,7 @@ float areaJacobian(const Instance& instance, const glm::vec3& objectNormal) {
 }
 
 glm::vec3 environmentRadiance(const scene::EnvironmentState& environment, const glm::vec3& d) {
-    if (environment.type == scene::EnvironmentType::Constant) return environment.color;
-    const float t = 0.5f * (std::clamp(d.y, -1.0f, 1.0f) + 1);
-    return glm::mix(glm::vec3(environment.bottom), glm::vec3(environment.top), t);
+    return std::visit([&](const auto& state) { return state.radiance(d); }, environment);
 }
 
 EmitterHit emitterHit(const SurfaceHit& hit) { return {hit.position, hit.geometricNormal, hit.objectNormal}; }
@@ -72,9 +70,7 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
         emitterOf_[i] = int(lights_.size());
         lights_.push_back(Entry{std::move(*emitter), int(i)});
     }
-    hasEnvironment_ = environment_.type == scene::EnvironmentType::Constant
-                          ? glm::dot(environment_.color, glm::dvec3(1)) > 0
-                          : glm::dot(environment_.top + environment_.bottom, glm::dvec3(1)) > 0;
+    hasEnvironment_ = std::visit([](const auto& state) { return state.emits(); }, environment_);
     if (hasEnvironment_) lights_.push_back(Entry{EnvironmentEmitter{environment_}, -1});
 }
 

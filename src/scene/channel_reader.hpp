@@ -49,6 +49,7 @@ template <typename K>
 void readParams(const Loader& L, MapReader& map, K& kind) {
     const Node* direction = nullptr;
     forEachParam<K>([&](const auto& param) {
+        if (param.required) map.require(param.name);
         optionalChannel(L, map, param.name, [&](const Node& n, const std::string& p) {
             auto& channel = kind.*param.member;
             using C = std::decay_t<decltype(channel)>;

@@ -122,14 +122,7 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
     for (const LightDesc& light : scene.lights)
         std::visit([&](const auto& kind) { addParams(out, "lights." + light.name + ".", kind); }, light.kind);
 
-    const EnvironmentDesc& env = scene.environment;
-    if (env.type == EnvironmentType::Constant) {
-        out.push_back(named("environment.color", env.color, kRgb));
-    } else {
-        out.push_back(named("environment.top", env.top, kRgb));
-        out.push_back(named("environment.bottom", env.bottom, kRgb));
-    }
-    out.push_back(named("environment.intensity", env.intensity, kValue));
+    std::visit([&](const auto& kind) { addParams(out, "environment.", kind); }, scene.environment.kind);
     return out;
 }
 

@@ -161,19 +161,8 @@ LightDesc readLight(const Loader& L, const Node& node, const std::string& path, 
 EnvironmentDesc readEnvironment(const Loader& L, const Node& node) {
     MapReader map(L, node, "environment");
     EnvironmentDesc env;
-    if (const Node* n = map.get("type"))
-        env.type = choice<EnvironmentType>(L, *n, map.path("type"), "environment type",
-                                           {{"constant", EnvironmentType::Constant}, {"gradient", EnvironmentType::Gradient}});
-    if (env.type == EnvironmentType::Constant) {
-        optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) { env.color = colorChannel(L, n, p); });
-    } else {
-        env.top = colorChannel(L, map.require("top"), map.path("top"));
-        env.bottom = colorChannel(L, map.require("bottom"), map.path("bottom"));
-    }
-    optionalChannel(L, map, "intensity", [&](const Node& n, const std::string& p) {
-        env.intensity = scalarChannel(L, n, p);
-        checkRange(L, n, p, env.intensity, 0, 1e12, "an intensity >= 0");
-    });
+    if (const Node* n = map.get("type")) env.kind = kindOf<environments::EnvironmentKinds::Desc>(L, *n, map.path("type"), "environment type");
+    std::visit([&](auto& kind) { readParams(L, map, kind); }, env.kind);
     map.finish();
     return env;
 }

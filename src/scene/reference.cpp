@@ -1,5 +1,6 @@
 #include <keyray/scene/reference.hpp>
 
+#include <keyray/environments/registry.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
 
@@ -80,7 +81,7 @@ std::string familyReference(std::string_view heading) {
             const std::string range =
                 param.range ? "`[" + compactNumber(param.range->min) + ", " + compactNumber(param.range->max) + "]`" : "";
             rows += "| " + kind + " | `" + std::string(param.name) + "` | " + std::string(typeName(param.type)) + " | " +
-                    defaultOf(defaults.*param.member) + " | " + range + " | " + cell(param.doc) + " |\n";
+                    (param.required ? std::string("required") : defaultOf(defaults.*param.member)) + " | " + range + " | " + cell(param.doc) + " |\n";
         });
     });
     return "### " + std::string(heading) + "\n\n" + kinds +
@@ -96,7 +97,8 @@ std::string referenceBeginMarker(std::string_view family) {
 std::string parameterReference(std::string_view family) {
     if (family == "materials") return familyReference<materials::MaterialKinds::Desc>("Material kinds");
     if (family == "lights") return familyReference<lights::LightKinds::Desc>("Light kinds");
-    throw std::invalid_argument("no reference for '" + std::string(family) + "'; expected materials or lights");
+    if (family == "environments") return familyReference<environments::EnvironmentKinds::Desc>("Environment kinds");
+    throw std::invalid_argument("no reference for '" + std::string(family) + "'; expected materials, lights or environments");
 }
 
 std::string parameterReference() {

@@ -137,12 +137,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
     snapshot.camera = evaluateCamera(scene, world, frame, time);
     for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, time));
 
-    const EnvironmentDesc& env = scene.environment;
-    const double intensity = env.intensity.value(time);
-    snapshot.environment.type = env.type;
-    snapshot.environment.color = env.color.value(time) * intensity;
-    snapshot.environment.top = env.top.value(time) * intensity;
-    snapshot.environment.bottom = env.bottom.value(time) * intensity;
+    snapshot.environment = std::visit([time](const auto& kind) -> EnvironmentState { return kind.evaluate(time); }, scene.environment.kind);
     return snapshot;
 }
 

@@ -9,6 +9,12 @@
 namespace keyray::render {
 namespace {
 
+environments::Constant constantEnvironment(const glm::dvec3& color) {
+    environments::Constant c;
+    c.color = scene::ColorChannel(color);
+    return c;
+}
+
 shapes::Sphere unitSphere() {
     shapes::Sphere sphere;
     sphere.radius = 1;
@@ -55,7 +61,7 @@ TEST(Furnace, DiffuseSphereInUniformEnvironmentReflectsAlbedoTimesEnvironment) {
     // A convex diffuse surface sees only the environment: L = albedo * L_env, at every bounce depth
     SceneDesc s = baseScene();
     s.render.maxBounces = 8;
-    s.environment.color = scene::ColorChannel(glm::dvec3(1.0, 0.5, 0.25));
+    s.environment.kind = constantEnvironment(glm::dvec3(1.0, 0.5, 0.25));
     scene::ObjectDesc ball;
     ball.shape.kind = unitSphere();
     *ball.material.color() = scene::ColorChannel(glm::dvec3(0.8, 0.6, 0.4));
@@ -74,7 +80,7 @@ TEST(Furnace, DiffusePlaneInUniformEnvironment) {
     // and reflects albedo * L_env (two-sided shading: the side facing the camera is the lit one)
     SceneDesc s = baseScene();
     s.render.maxBounces = 4;
-    s.environment.color = scene::ColorChannel(glm::dvec3(2.0));
+    s.environment.kind = constantEnvironment(glm::dvec3(2.0));
     scene::ObjectDesc plane;
     plane.shape.kind = shapes::Plane{};
     plane.rotation = scene::Vec3Channel(glm::dvec3(-90, 0, 0));  // facing the camera

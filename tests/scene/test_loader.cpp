@@ -166,8 +166,8 @@ TEST(Loader, EnvironmentGradient) {
 environment: {type: gradient, top: [0.2, 0.4, 1], bottom: [0.1, 0.1, 0.1], intensity: 2}
 )");
     const FrameSnapshot f = evaluate(s, 1);
-    EXPECT_EQ(f.environment.type, EnvironmentType::Gradient);
-    EXPECT_EQ(f.environment.top, glm::dvec3(0.4, 0.8, 2));
+    ASSERT_TRUE(std::holds_alternative<environments::Gradient::State>(f.environment));
+    EXPECT_EQ(std::get<environments::Gradient::State>(f.environment).top, glm::dvec3(0.4, 0.8, 2));
 }
 
 TEST(Loader, ParentsMayComeAfterChildrenAndCameraFollowsAnObject) {

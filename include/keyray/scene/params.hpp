@@ -49,7 +49,15 @@ struct Param {
     ChannelT Owner::*member;
     std::string_view doc;
     std::optional<ParamRange> range;
+    bool required = false;  ///< the scene file must give it
 };
+
+/// \p param, marked as one the scene file must give.
+template <typename Owner, typename ChannelT>
+constexpr Param<Owner, ChannelT> required(Param<Owner, ChannelT> param) {
+    param.required = true;
+    return param;
+}
 
 template <typename T>
 bool isSet(const std::optional<T>& v) { return v.has_value(); }

@@ -10,7 +10,7 @@
 namespace keyray::scene {
 
 /// The families of kinds that have a reference table, in the order the docs show them.
-inline constexpr std::string_view kReferenceFamilies[] = {"materials", "lights"};
+inline constexpr std::string_view kReferenceFamilies[] = {"materials", "lights", "environments"};
 
 /// The marker lines around a family's generated block in the docs.
 std::string referenceBeginMarker(std::string_view family);

@@ -5,6 +5,7 @@
 
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
+#include <keyray/environments/registry.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
 #include <keyray/shapes/registry.hpp>
@@ -155,14 +156,14 @@ struct LightDesc {
     const K* as() const { return std::get_if<K>(&kind); }
 };
 
-enum class EnvironmentType { Constant, Gradient };
-
+/// The environment: one of the kinds in environments/registry.hpp (default: constant black).
 struct EnvironmentDesc {
-    EnvironmentType type = EnvironmentType::Constant;
-    ColorChannel color{glm::dvec3(0)};   ///< constant
-    ColorChannel top{glm::dvec3(0)};     ///< gradient: straight up
-    ColorChannel bottom{glm::dvec3(0)};  ///< gradient: straight down
-    ScalarChannel intensity{1.0};
+    environments::EnvironmentKinds::Desc kind;
+
+    template <typename K>
+    K* as() { return std::get_if<K>(&kind); }
+    template <typename K>
+    const K* as() const { return std::get_if<K>(&kind); }
 };
 
 /// A whole scene.

@@ -33,10 +33,8 @@ struct ObjectState {
 /// A light's values at one time: the State of its kind.
 using LightState = lights::LightKinds::State;
 
-struct EnvironmentState {
-    EnvironmentType type = EnvironmentType::Constant;
-    glm::dvec3 color{0}, top{0}, bottom{0};
-};
+/// The environment at one time: the State of its kind.
+using EnvironmentState = environments::EnvironmentKinds::State;
 
 struct FrameSnapshot {
     double frame = 0;
