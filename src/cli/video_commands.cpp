@@ -39,14 +39,17 @@ bool isScene(const std::string& path) {
     return ext == ".yaml" || ext == ".yml";
 }
 
-void encode(const std::string& pattern, const std::string& output, double fps, int crf, bool quiet, std::ostream& err) {
+void report(const io::VideoResult& result, const std::string& output, double fps, bool quiet, std::ostream& err) {
+    if (!quiet)
+        err << "wrote " << output << ": " << io::countOf(result.frames, "frame") << " from frame " << result.firstFrame << " at " << fps
+            << " fps (" << double(result.frames) / fps << " s)\n";
+}
+
+io::VideoOptions videoOptions(double fps, int crf) {
     io::VideoOptions v;
     v.fps = fps;
     v.crf = crf;
-    const io::VideoResult result = io::encodeVideo(pattern, output, v);
-    if (!quiet)
-        err << "wrote " << output << ": " << result.frames << " frames from frame " << result.firstFrame << " at " << fps << " fps ("
-            << double(result.frames) / fps << " s)\n";
+    return v;
 }
 
 }  // namespace
@@ -60,19 +63,23 @@ Command addVideo(CLI::App& app) {
     command->add_option("--crf", o->crf, "H.264 quality, 0 (lossless) to 51")->check(CLI::Range(0, 51))->capture_default_str();
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
-                std::string pattern = o->input;
                 double fps = o->fps > 0 ? o->fps : 24;
-                if (isScene(o->input)) {
-                    // Render what is missing first, then encode the scene's frames
-                    const scene::SceneDesc scene = scene::loadScene(o->input);
-                    RenderOptions render;
-                    render.quiet = o->quiet;
-                    const int code = renderFrames(scene, render, out, err);
-                    if (code != kExitOk) return code;
-                    pattern = io::normalisePattern(scene.render.output);
-                    if (o->fps <= 0) fps = scene.render.fps;
+                if (!isScene(o->input)) {
+                    report(io::encodeVideo(o->input, o->output, videoOptions(fps, o->crf)), o->output, fps, o->quiet, err);
+                    return int(kExitOk);
                 }
-                encode(pattern, o->output, fps, o->crf, o->quiet, err);
+                // A scene: check that the video can be made before rendering anything, render what is
+                // missing, then encode exactly the scene's frames (not others that match its pattern)
+                io::checkVideoOutput(o->output);
+                const scene::SceneDesc scene = scene::loadScene(o->input);
+                RenderOptions render;
+                render.quiet = o->quiet;
+                const int code = renderFrames(scene, render, out, err);
+                if (code != kExitOk) return code;
+                if (o->fps <= 0) fps = scene.render.fps;
+                const io::VideoResult result = io::encodeVideo(scene.render.output, scene.render.firstFrame, scene.render.lastFrame,
+                                                               o->output, videoOptions(fps, o->crf));
+                report(result, o->output, fps, o->quiet, err);
                 return int(kExitOk);
             }};
 }
@@ -86,10 +93,15 @@ Command addTurntable(CLI::App& app) {
     command->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
     command->add_option("--resolution", o->resolution, "WIDTHxHEIGHT")->capture_default_str();
     command->add_option("--spp", o->spp, "Samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
-    command->add_option("--up", o->up, "The model's up axis, y or z (default: z for .bpt, y for .obj)")->check(CLI::IsMember({"y", "z"}));
+    command->add_option("--up", o->up,
+                        "The model's up axis: x, y, z, -x, -y, -z (write --up=-z), or auto to guess it from the bounds "
+                        "(default: z for .bpt, y for .obj)")
+        ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
     command->add_option("--scene-out", o->sceneOut, "Also write the generated scene here, for editing");
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
+                // Everything that can fail before the frames are rendered fails first
+                io::checkVideoOutput(o->output);
                 const Resolution size = parseResolution(o->resolution);
                 if (!fs::exists(o->model)) throw Error(ErrorKind::MissingInput, o->model + ": no such file");
                 const fs::path video(o->output);
@@ -100,9 +112,15 @@ Command addTurntable(CLI::App& app) {
                 t.width = size.width;
                 t.height = size.height;
                 t.spp = o->spp;
-                t.up = o->up.empty() ? 0 : o->up[0];
-                t.output = fs::absolute(video.parent_path() / (video.stem().string() + "_frames") / "frame_####.png").lexically_normal().string();
-                const std::string yaml = scene::turntableScene(t);
+                t.up = o->up;
+                const scene::TurntableModel model = scene::readTurntableModel(t);
+                // The frames go to a folder named for the settings: turntables of other settings never mix
+                const fs::path folder = fs::absolute(video.parent_path() / (video.stem().string() + "_frames") / scene::turntableFolderName(t, model));
+                t.output = (folder.lexically_normal() / "frame_####.png").string();
+                if (!o->quiet)
+                    err << "turntable: " << fs::path(o->model).filename().string() << " with " << model.up << " up ("
+                        << (o->up == "auto" ? "auto: " : "") << model.upReason << "), frames in " << folder.lexically_normal().string() << "\n";
+                const std::string yaml = scene::turntableScene(t, model);
                 if (!o->sceneOut.empty()) {
                     io::createParentFolder(o->sceneOut);
                     std::ofstream file(o->sceneOut);
@@ -112,10 +130,13 @@ Command addTurntable(CLI::App& app) {
                 const scene::SceneDesc scene = scene::parseScene(yaml, "turntable.yaml", "");
                 RenderOptions render;
                 render.quiet = o->quiet;
-                render.overwrite = true;  // a new turntable: earlier frames may be of another model
+                // The folder is this turntable's own: its frames are re-rendered (identically: fixed seed)
+                render.overwrite = true;
                 const int code = renderFrames(scene, render, out, err);
                 if (code != kExitOk) return code;
-                encode(t.output, o->output, o->fps, 18, o->quiet, err);
+                const io::VideoResult result = io::encodeVideo(t.output, scene.render.firstFrame, scene.render.lastFrame, o->output,
+                                                               videoOptions(o->fps, 18));
+                report(result, o->output, o->fps, o->quiet, err);
                 return int(kExitOk);
             }};
 }

@@ -9,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <iterator>
 #include <filesystem>
 #include <sstream>
 
@@ -21,18 +24,115 @@ std::string vec(const glm::dvec3& v) {
 }
 std::string num(double v) { return formatNumber(std::round(v * 1e6) / 1e6); }
 
+/// Bumped whenever the generated scene changes what a frame looks like, so that old frames are never
+/// taken for new ones (it is part of the frame folder's hash)
+constexpr int kGeneratorVersion = 2;
+
+/// Degrees about X, Y, Z (applied X, then Y, then Z, as the scene format does) that turn \p up to +Y
+glm::dvec3 uprightRotation(const std::string& up) {
+    if (up == "z") return {-90, 0, 0};
+    if (up == "-z") return {90, 0, 0};
+    if (up == "-y") return {180, 0, 0};
+    if (up == "x") return {0, 0, 90};
+    if (up == "-x") return {0, 0, -90};
+    return glm::dvec3(0);
+}
+
+glm::dmat4 rotationMatrix(const glm::dvec3& degrees) {
+    return glm::rotate(glm::dmat4(1.0), glm::radians(degrees.z), glm::dvec3(0, 0, 1)) *
+           glm::rotate(glm::dmat4(1.0), glm::radians(degrees.y), glm::dvec3(0, 1, 0)) *
+           glm::rotate(glm::dmat4(1.0), glm::radians(degrees.x), glm::dvec3(1, 0, 0));
+}
+
+/// 64-bit FNV-1a: a hash that is the same in every build and on every machine
+std::uint64_t fnv1a(const std::string& text) {
+    std::uint64_t h = 14695981039346656037ull;
+    for (unsigned char c : text) {
+        h ^= c;
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
 }  // namespace
 
-std::string turntableScene(const TurntableOptions& o) {
+std::string guessUpAxis(const MeshData& mesh, const std::string& formatUp, std::string& reason) {
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const glm::vec3& p : mesh.positions) {
+        lo = glm::min(lo, glm::dvec3(p));
+        hi = glm::max(hi, glm::dvec3(p));
+    }
+    const glm::dvec3 extent = glm::max(hi - lo, glm::dvec3(0));
+    const double size = std::max({extent.x, extent.y, extent.z});
+    const std::string convention = formatUp == "z" ? "the .bpt convention (Z up)" : "the .obj convention (Y up)";
+    if (mesh.positions.empty() || size <= 0) {
+        reason = "an empty model: " + convention;
+        return formatUp;
+    }
+    // 1. Resting on one of the ground planes at the origin, not on the other
+    const bool restsOnY = std::abs(lo.y) <= 0.01 * size, restsOnZ = std::abs(lo.z) <= 0.01 * size;
+    if (restsOnZ != restsOnY) {
+        reason = restsOnZ ? "it rests on z = 0, not on y = 0" : "it rests on y = 0, not on z = 0";
+        return restsOnZ ? "z" : "y";
+    }
+    // 2. Much taller along one axis than along the other
+    if (extent.z > 1.25 * extent.y || extent.y > 1.25 * extent.z) {
+        const bool z = extent.z > extent.y;
+        const double ratio = z ? extent.z / std::max(extent.y, 1e-300) : extent.y / std::max(extent.z, 1e-300);
+        reason = "it is " + (ratio > 1e3 ? std::string("far") : formatNumber(std::round(ratio * 100) / 100) + " times") + " taller along " +
+                 (z ? "Z than along Y" : "Y than along Z");
+        return z ? "z" : "y";
+    }
+    reason = "no evidence against " + convention;
+    return formatUp;
+}
+
+TurntableModel readTurntableModel(const TurntableOptions& o) {
     const std::string ext = lowerExtension(o.model);
-    const bool patches = ext == ".bpt";
-    if (!patches && ext != ".obj") throw Error(ErrorKind::Usage, o.model + ": unknown model format '" + ext + "' (use .obj or .bpt)");
-    const auto mesh = patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);
-    const char up = o.up ? o.up : (patches ? 'z' : 'y');
-    const glm::dvec3 rotation = up == 'z' ? glm::dvec3(-90, 0, 0) : glm::dvec3(0);
+    TurntableModel m;
+    m.patches = ext == ".bpt";
+    if (!m.patches && ext != ".obj") throw Error(ErrorKind::Usage, o.model + ": unknown model format '" + ext + "' (use .obj or .bpt)");
+    static const char* const kAxes[] = {"x", "y", "z", "-x", "-y", "-z"};
+    const bool known = std::find(std::begin(kAxes), std::end(kAxes), o.up) != std::end(kAxes);
+    if (!o.up.empty() && o.up != "auto" && !known)
+        throw Error(ErrorKind::Usage, "--up: unknown axis '" + o.up + "' (use x, y, z, -x, -y, -z or auto)");
+    m.mesh = m.patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);
+    const std::string formatUp = m.patches ? "z" : "y";
+    if (o.up == "auto") {
+        m.up = guessUpAxis(*m.mesh, formatUp, m.upReason);
+    } else if (known) {
+        m.up = o.up;
+        m.upReason = "--up";
+    } else {
+        m.up = formatUp;
+        m.upReason = m.patches ? "the .bpt convention" : "the .obj convention";
+    }
+    return m;
+}
+
+std::string turntableFolderName(const TurntableOptions& o, const TurntableModel& model) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(o.model, ec);
+    const auto modified = std::filesystem::last_write_time(o.model, ec).time_since_epoch().count();
+    std::ostringstream settings;
+    settings << "v" << kGeneratorVersion << "|" << std::filesystem::absolute(o.model).lexically_normal().string() << "|" << size << "|"
+             << modified << "|" << o.width << "x" << o.height << "|" << num(o.fps) << "|" << num(o.seconds) << "|" << o.spp << "|"
+             << model.up << "|" << o.tessellation;
+    char hash[17];
+    std::snprintf(hash, sizeof hash, "%08llx", static_cast<unsigned long long>(fnv1a(settings.str()) >> 32));
+    return std::filesystem::path(o.model).stem().string() + "_" + std::to_string(o.width) + "x" + std::to_string(o.height) + "_" +
+           num(o.fps) + "fps_" + num(o.seconds) + "s_" + std::to_string(o.spp) + "spp_up" + model.up + "_" + hash;
+}
+
+std::string turntableScene(const TurntableOptions& o) { return turntableScene(o, readTurntableModel(o)); }
+
+std::string turntableScene(const TurntableOptions& o, const TurntableModel& model) {
+    const bool patches = model.patches;
+    const auto& mesh = model.mesh;
+    const glm::dvec3 rotation = uprightRotation(model.up);
 
     // Bounds after turning the model upright: the ground is its lowest point, the turning axis its centre
-    const glm::dmat4 upright = glm::rotate(glm::dmat4(1.0), glm::radians(rotation.x), glm::dvec3(1, 0, 0));
+    const glm::dmat4 upright = rotationMatrix(rotation);
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const glm::vec3& p : mesh->positions) {
         const glm::dvec3 q = glm::dvec3(upright * glm::dvec4(glm::dvec3(p), 1));

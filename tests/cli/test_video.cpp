@@ -11,11 +11,14 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace keyray::cli {
 namespace {
 
+namespace fs = std::filesystem;
 using testing::runCli;
 using testing::TempFolder;
 
@@ -46,16 +49,45 @@ Probe probe(const std::string& video) {
 
 bool haveFfmpeg() { return !io::findProgram("ffmpeg").empty() && !io::findProgram("ffprobe").empty(); }
 
-void writeFrames(const TempFolder& dir, int first, int last, int w, int h, const std::vector<int>& skip = {}) {
+void writeFrames(const TempFolder& dir, int first, int last, int w, int h, const std::vector<int>& skip = {}, int channels = 3,
+                 const std::string& pattern = "seq/f_%04d.png") {
     for (int f = first; f <= last; ++f) {
         if (std::find(skip.begin(), skip.end(), f) != skip.end()) continue;
-        OIIO::ImageBuf image(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT));
-        const float c[3] = {float(f % 7) / 7, 0.5f, 0.2f};
+        OIIO::ImageBuf image(OIIO::ImageSpec(w, h, channels, OIIO::TypeDesc::FLOAT));
+        const float c[4] = {float(f % 7) / 7, 0.5f, 0.2f, 1.0f};
         OIIO::ImageBufAlgo::fill(image, c);
-        char name[64];
-        std::snprintf(name, sizeof name, "seq/f_%04d.png", f);
+        char name[256];
+        std::snprintf(name, sizeof name, pattern.c_str(), f);
         io::writeImageAtomically(image, dir.file(name), OIIO::TypeDesc::UINT8);
     }
+}
+
+/// Every file under \p folder with its modification time
+std::map<std::string, fs::file_time_type> filesWithTimes(const fs::path& folder) {
+    std::map<std::string, fs::file_time_type> files;
+    if (!fs::exists(folder)) return files;
+    for (const auto& entry : fs::recursive_directory_iterator(folder))
+        if (entry.is_regular_file()) files[entry.path().string()] = entry.last_write_time();
+    return files;
+}
+
+/// The sub-folders of \p folder
+std::vector<fs::path> subfolders(const fs::path& folder) {
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(folder))
+        if (entry.is_directory()) found.push_back(entry.path());
+    std::sort(found.begin(), found.end());
+    return found;
+}
+
+/// A tiny scene whose frames [first, last] go to seq/f_####.png beside it
+std::string writeScene(const TempFolder& dir, int first, int last, int size) {
+    return dir.write("scene.yaml", "keyray: 1\nrender: {resolution: [" + std::to_string(size) + ", " + std::to_string(size) + "], frames: [" +
+                                       std::to_string(first) + ", " + std::to_string(last) +
+                                       "], fps: 12, spp: 1, output: seq/f_####.png}\n"
+                                       "camera: {position: [0, 1, -4], look_at: [0, 0, 0]}\n"
+                                       "lights: [{type: point, position: [3, 5, -3], intensity: 60}]\n"
+                                       "objects: [{name: ball, shape: {type: sphere, radius: 0.5}}]\n");
 }
 
 TEST(Video, TurntableOfTheTeapotHasTheExpectedFramesAndDuration) {
@@ -109,11 +141,136 @@ TEST(Video, MissingFfmpegIsAClearError) {
 }
 
 TEST(Video, ArgumentsAreAVectorWithThePlayerFriendlyEncoding) {
-    const auto args = io::ffmpegArguments("/a b/f_%04d.png", 5, "/out dir/v.mp4", {});
+    const auto args = io::ffmpegArguments("/a b/f_%04d.png", 5, 12, "/out dir/v.mp4", {});
     const std::vector<std::string> expected{"-hide_banner", "-loglevel", "error", "-y", "-framerate", "24", "-start_number", "5", "-i",
-                                            "/a b/f_%04d.png", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                                            "-crf", "18", "-movflags", "+faststart", "/out dir/v.mp4"};
+                                            "/a b/f_%04d.png", "-frames:v", "12", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264",
+                                            "-pix_fmt", "yuv420p", "-crf", "18", "-movflags", "+faststart", "/out dir/v.mp4"};
     EXPECT_EQ(args, expected);
+}
+
+TEST(Video, AShorterTurntableEncodesExactlyItsFramesBesideALongerOne) {
+    if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed (apt-get install ffmpeg): video not checked";
+    TempFolder dir("turntable-lengths");
+    const std::string teapot = std::string(KEYRAY_SOURCE_DIR) + "/scenes/teapot.bpt";
+    auto turntable = [&](const std::string& seconds) {
+        return runCli({"turntable", teapot, "-o", dir.file("t.mp4"), "--seconds", seconds, "--fps", "12", "--resolution", "16x16", "--spp", "1"});
+    };
+    ASSERT_EQ(turntable("1").code, 0);
+    EXPECT_EQ(probe(dir.file("t.mp4")).frames, 12);
+    const auto longer = filesWithTimes(dir.file("t_frames"));
+    ASSERT_EQ(longer.size(), 12u);
+
+    auto r = turntable("0.25");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("wrote " + dir.file("t.mp4") + ": 3 frames from frame 1 at 12 fps (0.25 s)\n"), std::string::npos) << r.err;
+    EXPECT_EQ(probe(dir.file("t.mp4")).frames, 3);
+    // Each turntable has its own folder, named for its settings; the longer one's frames are untouched
+    const auto folders = subfolders(dir.file("t_frames"));
+    ASSERT_EQ(folders.size(), 2u);
+    for (const auto& [file, time] : longer) EXPECT_EQ(fs::last_write_time(file), time) << file;
+    const fs::path shorter = folders[0].filename().string().find("_0.25s_") != std::string::npos ? folders[0] : folders[1];
+    EXPECT_EQ(shorter.filename().string().rfind("teapot_16x16_12fps_0.25s_1spp_upz_", 0), 0u) << shorter;
+    EXPECT_EQ(filesWithTimes(shorter).size(), 3u);
+
+    // Even with a longer turntable's frames in its own folder, it encodes exactly its 3
+    const fs::path longFolder = folders[0] == shorter ? folders[1] : folders[0];
+    for (int f = 4; f <= 12; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.png", f);
+        fs::copy_file(longFolder / name, shorter / name);
+    }
+    r = turntable("0.25");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(probe(dir.file("t.mp4")).frames, 3);
+}
+
+TEST(Video, ASceneVideoEncodesOnlyTheScenesFrames) {
+    if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed (apt-get install ffmpeg): video not checked";
+    TempFolder dir("video-scene-range");
+    writeFrames(dir, 1, 12, 16, 16);  // a longer render's frames, at the scene's pattern
+    const auto r = runCli({"video", writeScene(dir, 1, 3, 16), "-o", dir.file("out.mp4")});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("wrote " + dir.file("out.mp4") + ": 3 frames from frame 1 at 12 fps (0.25 s)\n"), std::string::npos) << r.err;
+    EXPECT_EQ(probe(dir.file("out.mp4")).frames, 3);
+}
+
+TEST(Video, OneFrameIsOneFrame) {
+    if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed (apt-get install ffmpeg): video not checked";
+    TempFolder dir("video-one");
+    writeFrames(dir, 7, 7, 16, 16);
+    const auto r = runCli({"video", dir.file("seq"), "-o", dir.file("out.mp4"), "--fps", "4"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, "wrote " + dir.file("out.mp4") + ": 1 frame from frame 7 at 4 fps (0.25 s)\n");
+    EXPECT_EQ(probe(dir.file("out.mp4")).frames, 1);
+}
+
+TEST(Video, FramesOfMixedSizesOrChannelsAreRefusedWithTheList) {
+    TempFolder dir("video-sizes");
+    writeFrames(dir, 1, 3, 16, 16);
+    writeFrames(dir, 4, 5, 32, 16);
+    writeFrames(dir, 6, 6, 16, 16, {}, 4);
+    const auto r = runCli({"video", dir.file("seq/f_####.png"), "-o", dir.file("out.mp4")});
+    EXPECT_EQ(r.code, kExitDataError);
+    EXPECT_EQ(r.err, dir.file("seq/f_####.png") +
+                         ": the frames differ in size or channels (ffmpeg would scale them to the first): frames 1-3: 16x16, 3 channels; "
+                         "frames 4-5: 32x16, 3 channels; frame 6: 16x16, 4 channels\n");
+    EXPECT_FALSE(fs::exists(dir.file("out.mp4")));
+}
+
+TEST(Video, FramesNamedUnalikeAreRefused) {
+    TempFolder dir("video-names");
+    writeFrames(dir, 1, 2, 16, 16);
+    writeFrames(dir, 3, 3, 16, 16, {}, 3, "seq/g_%04d.png");
+    const auto r = runCli({"video", dir.file("seq"), "-o", dir.file("out.mp4")});
+    EXPECT_EQ(r.code, kExitDataError);
+    EXPECT_EQ(r.err, dir.file("seq") + ": the frames are not named alike: " + dir.file("seq/f_0001.png") + " and " + dir.file("seq/g_0003.png") +
+                         " (rename them to one pattern)\n");
+}
+
+TEST(Video, ABadExtensionIsRefusedBeforeAnyFrameIsRendered) {
+    TempFolder dir("video-extension");
+    const std::string message = ": unknown video format '.avi' (use .mp4, .mov, .mkv or .gif)\n";
+    // A scene: nothing rendered
+    auto r = runCli({"video", writeScene(dir, 1, 3, 8), "-o", dir.file("out.avi")});
+    EXPECT_EQ(r.code, kExitUsage);
+    EXPECT_EQ(r.err, dir.file("out.avi") + message);
+    EXPECT_FALSE(fs::exists(dir.file("seq")));
+
+    // A turntable: the frames of an earlier one with the same settings stay as they were
+    if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed (apt-get install ffmpeg): turntable not checked";
+    const std::vector<std::string> settings{std::string(KEYRAY_SOURCE_DIR) + "/scenes/teapot.bpt", "--seconds", "0.25", "--fps", "8",
+                                            "--resolution", "8x8", "--spp", "1", "--quiet"};
+    auto turntable = [&](const std::string& output) {
+        std::vector<std::string> args{"turntable", "-o", dir.file(output)};
+        args.insert(args.end(), settings.begin(), settings.end());
+        return runCli(args);
+    };
+    ASSERT_EQ(turntable("t.mp4").code, 0);
+    const auto before = filesWithTimes(dir.file("t_frames"));
+    ASSERT_EQ(before.size(), 2u);
+    r = turntable("t.avi");
+    EXPECT_EQ(r.code, kExitUsage);
+    EXPECT_EQ(r.err, dir.file("t.avi") + message);
+    EXPECT_EQ(filesWithTimes(dir.file("t_frames")), before);
+    EXPECT_FALSE(fs::exists(dir.file("t.avi")));
+}
+
+TEST(Video, AMissingEncoderIsRefusedBeforeAnyFrameIsRendered) {
+    TempFolder dir("video-encoder");
+    // An ffmpeg that knows no encoder and no muxer
+    fs::create_directories(dir.file("bin"));
+    const std::string fake = dir.write("bin/ffmpeg", "#!/bin/sh\necho 'Encoders:'\necho ' V..... mpeg4   MPEG-4 part 2'\n");
+    fs::permissions(fake, fs::perms::owner_all);
+    const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+    setenv("PATH", (dir.file("bin") + ":" + path).c_str(), 1);
+    const auto mp4 = runCli({"video", writeScene(dir, 1, 3, 8), "-o", dir.file("out.mp4")});
+    const auto gif = runCli({"video", writeScene(dir, 1, 3, 8), "-o", dir.file("out.gif")});
+    setenv("PATH", path.c_str(), 1);
+    EXPECT_EQ(mp4.code, kExitUnavailable);
+    EXPECT_EQ(mp4.err, fake + " has no libx264 encoder, needed for .mp4 (Debian's ffmpeg package has it)\n");
+    EXPECT_EQ(gif.code, kExitUnavailable);
+    EXPECT_EQ(gif.err, fake + " has no gif encoder, needed for .gif (Debian's ffmpeg package has it)\n");
+    EXPECT_FALSE(fs::exists(dir.file("seq")));
 }
 
 }  // namespace
