@@ -255,6 +255,28 @@ TEST(Video, ABadExtensionIsRefusedBeforeAnyFrameIsRendered) {
     EXPECT_FALSE(fs::exists(dir.file("t.avi")));
 }
 
+TEST(Video, AVideoWithAnotherFrameCountThanAskedForIsNotWritten) {
+    TempFolder dir("video-count");
+    writeFrames(dir, 1, 3, 16, 16);
+    // An ffmpeg that has the encoder and muxer but reports 2 frames encoded
+    fs::create_directories(dir.file("bin"));
+    const std::string fake = dir.write("bin/ffmpeg",
+                                       "#!/bin/sh\n"
+                                       "case \"$2\" in -encoders) echo ' V..... libx264 H.264'; exit 0;; -muxers) echo '  E mp4 MP4'; exit 0;; esac\n"
+                                       "previous=''\n"
+                                       "for a in \"$@\"; do [ \"$previous\" = -progress ] && echo frame=2 > \"$a\"; previous=\"$a\"; done\n"
+                                       ": > \"$previous\"\n");
+    fs::permissions(fake, fs::perms::owner_all);
+    const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+    setenv("PATH", (dir.file("bin") + ":" + path).c_str(), 1);
+    const auto r = runCli({"video", dir.file("seq/f_####.png"), "-o", dir.file("out.mp4")});
+    setenv("PATH", path.c_str(), 1);
+    EXPECT_EQ(r.code, kExitIoError);
+    EXPECT_EQ(r.err, dir.file("out.mp4") + ": ffmpeg encoded 2 frames of the 3 asked for; nothing written\n");
+    EXPECT_EQ(filesWithTimes(dir.path()).size(), 4u) << "only the frames and the fake ffmpeg are left";
+    EXPECT_FALSE(fs::exists(dir.file("out.mp4")));
+}
+
 TEST(Video, AMissingEncoderIsRefusedBeforeAnyFrameIsRendered) {
     TempFolder dir("video-encoder");
     // An ffmpeg that knows no encoder and no muxer
