@@ -98,7 +98,7 @@ if(KEYRAY_BUILD_TESTS)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp)
+  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp)
   target_link_libraries(test_render PRIVATE keyray GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray_cli>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
