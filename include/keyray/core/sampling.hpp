@@ -25,11 +25,19 @@ inline glm::vec3 uniformSphere(glm::vec2 u) {
     return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-/// Uniform direction in the cone of half-angle acos(cosMax) about +Z; pdf = 1 / (2 pi (1 - cosMax)).
-inline glm::vec3 uniformCone(glm::vec2 u, float cosMax) {
-    const float cosTheta = 1 - u.x * (1 - cosMax), sinTheta = std::sqrt(std::fmax(0.0f, 1 - cosTheta * cosTheta));
+/// Uniform direction in the cone of half-angle theta_max about +Z, given 1 - cos(theta_max) (passed as
+/// such so that narrow cones keep their precision); pdf = 1 / (2 pi oneMinusCosMax).
+inline glm::vec3 uniformCone(glm::vec2 u, float oneMinusCosMax) {
+    const float t = u.x * oneMinusCosMax, sinTheta = std::sqrt(std::fmax(0.0f, t * (2 - t)));
     const float phi = 2 * kPi * u.y;
-    return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), cosTheta};
+    return {sinTheta * std::cos(phi), sinTheta * std::sin(phi), 1 - t};
+}
+
+/// 1 - cos(theta_max) of the cone a sphere of squared radius r2 subtends at squared distance d2 > r2,
+/// without the cancellation of 1 - sqrt(1 - r2 / d2) for small or distant spheres.
+inline float oneMinusCosCone(float r2, float d2) {
+    const float sin2Max = r2 / d2;
+    return sin2Max / (1 + std::sqrt(std::fmax(0.0f, 1 - sin2Max)));
 }
 
 /// Barycentrics (b1, b2) uniform on a triangle.

@@ -61,14 +61,14 @@ struct SphereEmitter {
         const glm::vec3 toCentre = centre - p;
         const float d2 = glm::dot(toCentre, toCentre), r2 = radius * radius;
         if (d2 <= r2) return false;  // inside the light: it lights nothing here
-        const float cosMax = std::sqrt(std::max(0.0f, 1 - r2 / d2));
+        const float oneMinusCosMax = oneMinusCosCone(r2, d2);
         const Frame frame(toCentre / std::sqrt(d2));
-        out.wi = frame.toWorld(uniformCone(u, cosMax));
+        out.wi = frame.toWorld(uniformCone(u, oneMinusCosMax));
         // Distance to the near side of the sphere along wi
         const float b = glm::dot(out.wi, toCentre), disc = b * b - (d2 - r2);
         out.distance = b - std::sqrt(std::max(0.0f, disc));
         out.radiance = radiance;
-        out.pdf = select / (2 * kPi * (1 - cosMax));
+        out.pdf = select / (2 * kPi * oneMinusCosMax);
         out.delta = false;
         return out.distance > 0 && std::isfinite(out.pdf);
     }
@@ -79,8 +79,7 @@ struct SphereEmitter {
         const glm::vec3 toCentre = centre - p;
         const float d2 = glm::dot(toCentre, toCentre), r2 = radius * radius;
         if (d2 <= r2) return 0;
-        const float cosMax = std::sqrt(std::max(0.0f, 1 - r2 / d2));
-        return select / (2 * kPi * (1 - cosMax));
+        return select / (2 * kPi * oneMinusCosCone(r2, d2));
     }
 };
 

@@ -44,12 +44,13 @@ inline glm::vec3 schlick(const glm::vec3& f0, float cosTheta) {
 /// GGX (Trowbridge-Reitz) normal distribution for the half vector h.
 inline float ggxD(const glm::vec3& h, float alpha) {
     const float a2 = alpha * alpha;
-    const float d = h.z * h.z * (a2 - 1) + 1;
+    // sin^2 from x and y, not 1 - cos^2: near the normal (low roughness) the latter loses the lobe
+    const float d = (h.x * h.x + h.y * h.y) + a2 * h.z * h.z;
     return a2 / (kPi * d * d);
 }
 
 inline float smithLambda(const glm::vec3& w, float alpha) {
-    const float cos2 = w.z * w.z, tan2 = std::max(0.0f, 1 - cos2) / std::max(cos2, 1e-12f);
+    const float cos2 = w.z * w.z, tan2 = (w.x * w.x + w.y * w.y) / std::max(cos2, 1e-12f);
     return 0.5f * (std::sqrt(1 + alpha * alpha * tan2) - 1);
 }
 
