@@ -39,6 +39,7 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 # core only; cli on top), so an include the wrong way fails to link ---
 add_library(keyray_core STATIC
   src/core/text.cpp
+  src/core/signals.cpp
 )
 target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
@@ -72,6 +73,7 @@ target_link_libraries(keyray_render PUBLIC keyray_scene embree TBB::tbb)
 
 add_library(keyray_io STATIC
   src/io/image_file.cpp
+  src/io/atomic_file.cpp
   src/io/plot.cpp
   src/io/sequence.cpp
   src/io/compare.cpp
@@ -138,7 +140,7 @@ if(KEYRAY_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
-  add_executable(test_io tests/io/test_compare.cpp)
+  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 

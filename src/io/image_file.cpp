@@ -1,12 +1,13 @@
 #include <keyray/io/image_file.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/io/atomic_file.hpp>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include <atomic>
 #include <filesystem>
-#include <unistd.h>
+#include <sys/stat.h>
 
 namespace keyray::io {
 
@@ -23,37 +24,59 @@ void createParentFolder(const std::string& path) {
 }
 
 void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, OIIO::TypeDesc pixelType,
-                          const std::vector<OIIO::TypeDesc>& channelFormats) {
+                          const std::vector<OIIO::TypeDesc>& channelFormats, const std::map<std::string, std::string>& metadata) {
     createParentFolder(path);
-    // The temporary name keeps the extension, which tells OpenImageIO the format
-    static std::atomic<unsigned> counter{0};
-    const fs::path target(path);
-    const std::string temporary = (target.parent_path() / ("." + target.stem().string() + ".tmp" +
-                                                           std::to_string(getpid()) + "-" + std::to_string(counter++) +
-                                                           target.extension().string()))
-                                      .string();
+    // Encode into memory, then write the bytes ourselves. OpenImageIO's PNG writer does not report a
+    // failed write reliably (a full disk gave a truncated file and success), and checking afterwards
+    // (stat, re-reading) would only detect what we can prevent: with the bytes in hand every write(2),
+    // the fsync and the rename are checked, and the temporary file is ours to create and remove.
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw Error(ErrorKind::Usage, path + ": no image format for this extension (use .png or .exr)");
+    if (!out->supports("ioproxy")) throw Error(ErrorKind::Internal, path + ": OpenImageIO cannot encode this format into memory");
     OIIO::ImageSpec spec = image.spec();
     spec.set_format(pixelType);
     if (!channelFormats.empty()) spec.channelformats = channelFormats;
-    if (!out->open(temporary, spec)) {
-        const std::string message = out->geterror();
-        throw Error(ErrorKind::CannotCreate, path + ": cannot create: " + message);
+    for (const auto& [name, value] : metadata) spec.attribute(name, value);
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    const bool encoded = out->set_ioproxy(&memory) && out->open(path, spec) && out->write_image(image.spec().format, image.localpixels()) &&
+                         out->close() && !out->has_error();
+    if (!encoded) throw Error(ErrorKind::Internal, path + ": encoding the image failed: " + out->geterror());
+    writeFileAtomically(path, bytes.data(), bytes.size());
+}
+
+ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode) {
+    ExistingImage result;
+    struct stat info {};
+    if (::lstat(path.c_str(), &info) != 0) return result;  // Missing
+    if (!S_ISREG(info.st_mode)) {
+        result.state = ExistingImage::State::NotAFile;
+        result.what = S_ISDIR(info.st_mode)   ? "a folder"
+                      : S_ISLNK(info.st_mode) ? "a symbolic link"
+                                              : "not a regular file";
+        return result;
     }
-    const bool written = out->write_image(image.spec().format, image.localpixels()) && out->close();
-    if (!written) {
-        const std::string message = out->geterror();
-        std::error_code ec;
-        fs::remove(temporary, ec);
-        throw Error(ErrorKind::Io, path + ": write failed: " + message);
+    result.state = ExistingImage::State::Unreadable;
+    if (info.st_size == 0) {
+        result.what = "it is empty (0 bytes)";
+        return result;
     }
-    std::error_code ec;
-    fs::rename(temporary, target, ec);
-    if (ec) {
-        fs::remove(temporary, ec);
-        throw Error(ErrorKind::CannotCreate, path + ": cannot rename the finished image into place: " + ec.message());
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        result.what = OIIO::geterror();
+        return result;
     }
+    if (decode) {
+        const OIIO::ImageSpec& spec = in->spec();
+        std::vector<float> pixels(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+        if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()) || in->has_error()) {
+            result.what = in->geterror();
+            return result;
+        }
+    }
+    result.state = ExistingImage::State::Image;
+    result.attribute = in->spec().get_string_attribute(attribute);
+    return result;
 }
 
 }  // namespace keyray::io

@@ -99,4 +99,23 @@ std::map<int, std::string> listSequence(const std::string& spec) {
     return frames;
 }
 
+int sequencePadding(const std::string& spec) {
+    if (!fs::is_directory(spec)) {
+        const std::string file = fs::path(spec).filename().string();
+        const std::size_t end = file.find_last_of('#') + 1;
+        if (end == 0) return 1;
+        std::size_t begin = end - 1;
+        while (begin > 0 && file[begin - 1] == '#') --begin;
+        return int(end - begin);
+    }
+    static const std::regex number(R"(^.*?-?(\d+)\D*$)");
+    int padding = 0;
+    for (const auto& [frame, path] : listSequence(spec)) {
+        std::smatch m;
+        const std::string stem = fs::path(path).stem().string();
+        if (std::regex_match(stem, m, number)) padding = padding == 0 ? int(m[1].length()) : std::min(padding, int(m[1].length()));
+    }
+    return std::max(padding, 1);
+}
+
 }  // namespace keyray::io

@@ -1,23 +1,44 @@
 #pragma once
 /// \file
-/// Writing image files so that a final file exists only when it is whole: the image goes to a
-/// temporary file in the destination folder, which is renamed over the destination once complete.
+/// Writing image files so that a final file exists only when it is whole (see atomic_file.hpp), and
+/// reading back the metadata keyray records in its frames.
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
 namespace keyray::io {
 
-/// Writes \p image to \p path (format from the extension) through a temporary file and a rename.
-/// Creates missing folders. \p pixelType is the file's pixel type (UINT8 for PNG, HALF for EXR);
-/// \p channelFormats, when given, one per channel (EXR). Throws keyray::Error: CannotCreate when the
-/// folder or file cannot be created, Io when writing fails.
+/// Writes \p image to \p path (format from the extension): encoded into memory by OpenImageIO, then
+/// written with writeFileAtomically. Creates missing folders. \p pixelType is the file's pixel type
+/// (UINT8 for PNG, HALF for EXR); \p channelFormats, when given, one per channel (EXR); \p metadata
+/// are string attributes stored beside the pixels (PNG text chunks, EXR header attributes). Throws
+/// keyray::Error: Usage for an unknown extension, CannotCreate when the folder or file cannot be
+/// created, Io when writing fails; the file at \p path is then unchanged.
 void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, OIIO::TypeDesc pixelType,
-                          const std::vector<OIIO::TypeDesc>& channelFormats = {});
+                          const std::vector<OIIO::TypeDesc>& channelFormats = {},
+                          const std::map<std::string, std::string>& metadata = {});
 
 /// Creates the folder that will hold \p path, if missing. Throws keyray::Error (CannotCreate).
 void createParentFolder(const std::string& path);
+
+/// What is at a frame's path, for deciding whether it is finished.
+struct ExistingImage {
+    enum class State {
+        Missing,     ///< nothing there
+        NotAFile,    ///< a folder, a symbolic link, a device...: never a finished frame
+        Unreadable,  ///< a file that does not decode completely (0 bytes, truncated, not an image)
+        Image,       ///< a complete image; \p attribute holds the requested attribute ("" if absent)
+    };
+    State state = State::Missing;
+    std::string what;       ///< NotAFile: "a folder", "a symbolic link", ...; Unreadable: the reader's message
+    std::string attribute;  ///< Image: the value of the requested string attribute, or empty
+};
+
+/// Looks at \p path without following a symbolic link; with \p decode, reads every pixel so that a
+/// truncated file counts as Unreadable. Returns the string attribute \p attribute of a readable image.
+ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode = true);
 
 }  // namespace keyray::io

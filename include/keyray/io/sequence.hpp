@@ -27,4 +27,8 @@ bool isSequence(const std::string& spec);
 /// files (keyray's temporaries) are left out. Throws keyray::Error (MissingInput) for a missing folder.
 std::map<int, std::string> listSequence(const std::string& spec);
 
+/// The width of a sequence's frame numbers, for naming files that go with it (diff_0007.png): a
+/// pattern's '#' run, or for a folder the fewest digits among its images' numbers (1 when empty).
+int sequencePadding(const std::string& spec);
+
 }  // namespace keyray::io

@@ -1,0 +1,25 @@
+#pragma once
+/// \file
+/// Stopping on SIGINT and SIGTERM between units of work instead of dying mid-write: while a
+/// StopOnSignals guard lives, the first SIGINT or SIGTERM only records itself; the work checks
+/// stopSignal() between tiles and frames, finishes or removes what it is writing, and returns
+/// 128 + the signal (130, 143). A second signal of the same kind kills at once (the default action),
+/// for a user who does not want to wait; what that leaves behind is a stale temporary file, which
+/// the next run removes.
+
+namespace keyray {
+
+/// Installs the handlers for its lifetime and restores the earlier ones afterwards; clears the
+/// recorded signal when it is made. Not nestable.
+class StopOnSignals {
+public:
+    StopOnSignals();
+    ~StopOnSignals();
+    StopOnSignals(const StopOnSignals&) = delete;
+    StopOnSignals& operator=(const StopOnSignals&) = delete;
+};
+
+/// The signal received since the guard was made (SIGINT, SIGTERM), or 0.
+int stopSignal();
+
+}  // namespace keyray
