@@ -42,7 +42,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
       renderScene_(std::make_unique<RenderScene>(scene, device_)) {}
 
-Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress) {
+Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress, const StopCheck& stop) {
     // Evaluate the animation and bring Embree to this frame
     auto start = std::chrono::steady_clock::now();
     const scene::FrameSnapshot frame = scene::evaluate(scene_, frameNumber);
@@ -62,12 +62,18 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     std::vector<RayCounts> tileRays(tileCount);
     std::vector<std::uint64_t> tileDropped(tileCount, 0);
     std::atomic<std::size_t> done{0};
+    std::atomic<bool> stopped{false};
 
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount), [&](const tbb::blocked_range<std::size_t>& range) {
         // Denormals cost time and change nothing visible; every thread flushes them alike
         _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
         _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
         for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
+            // Between tiles: a stop request (SIGINT, SIGTERM) leaves the remaining tiles out
+            if (stopped || (stop && stop())) {
+                stopped = true;
+                return;
+            }
             const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
             const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
             // Counted locally: neighbouring tiles' counters share cache lines across threads
@@ -135,6 +141,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
         stats.droppedSamples += tileDropped[t];
     }
     stats.renderSeconds = secondsSince(start);
+    stats.stopped = stopped;
     return film;
 }
 

@@ -30,10 +30,13 @@ struct FrameStats {
     double renderSeconds = 0;
     RayCounts rays;
     std::uint64_t droppedSamples = 0;  ///< NaN or infinite samples, left out of their pixel
+    bool stopped = false;              ///< the stop check said so: the film is incomplete, not to be written
 };
 
 /// Called from render threads after each finished tile: (tiles done, tiles in the frame).
 using TileProgress = std::function<void(std::size_t, std::size_t)>;
+/// Called from render threads before each tile; true stops the frame (a signal arrived).
+using StopCheck = std::function<bool()>;
 
 class Renderer {
 public:
@@ -46,8 +49,9 @@ public:
     int spp() const { return spp_; }
     const RenderScene& renderScene() const { return *renderScene_; }
 
-    /// Renders frame \p frame (frame numbers as in the scene; fractional allowed).
-    Film render(double frame, FrameStats& stats, const TileProgress& progress = {});
+    /// Renders frame \p frame (frame numbers as in the scene; fractional allowed). When \p stop returns
+    /// true the remaining tiles are left out and \p stats.stopped is set.
+    Film render(double frame, FrameStats& stats, const TileProgress& progress = {}, const StopCheck& stop = {});
 
 private:
     const scene::SceneDesc& scene_;
