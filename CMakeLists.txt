@@ -87,6 +87,7 @@ add_library(keyray_cli STATIC
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
   src/cli/render_command.cpp
+  src/cli/provenance.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
   src/cli/help_command.cpp
@@ -129,7 +130,7 @@ if(KEYRAY_BUILD_TESTS)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp)
+  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_outputs.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)

@@ -28,7 +28,9 @@ struct RenderOptions {
     int spp = 0, threads = 0;
     double scale = 1;
     std::int64_t seed = -1;
-    bool overwrite = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
+    /// overwrite: render every frame; skipExisting: a regular file at a frame's path is enough to skip
+    /// it; neither: skip a frame only when its file's provenance is the frame that would be rendered now
+    bool overwrite = false, skipExisting = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

@@ -1,10 +1,13 @@
 // keyray render: renders a scene's frames to an image sequence.
 
 #include "commands.hpp"
+#include "provenance.hpp"
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/io/atomic_file.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
 #include <keyray/render/renderer.hpp>
@@ -12,13 +15,17 @@
 
 #include <tbb/global_control.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <ostream>
@@ -77,6 +84,32 @@ private:
     double lastDraw_ = -1;
 };
 
+/// "1 frame", "2 frames".
+std::string count(std::size_t n, const std::string& singular, const std::string& plural) {
+    return std::to_string(n) + " " + (n == 1 ? singular : plural);
+}
+
+/// "frame 2", "frames 1-3, 7": a sorted list with its consecutive runs shortened.
+std::string frameList(const std::vector<int>& frames) {
+    std::string text = frames.size() == 1 ? "frame " : "frames ";
+    for (std::size_t i = 0; i < frames.size();) {
+        std::size_t j = i;
+        while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+        text += (i ? ", " : "") + std::to_string(frames[i]) + (j > i ? "-" + std::to_string(frames[j]) : "");
+        i = j + 1;
+    }
+    return text;
+}
+
+std::string signalName(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "signal " + std::to_string(signal); }
+
+/// The stop message and exit code after a signal: 128 + the signal, as a shell reports it.
+int stoppedBySignal(int signal, const std::string& where, std::size_t written, std::ostream& err) {
+    err << "keyray: stopped by " << signalName(signal) << " " << where << "; " << count(written, "frame", "frames")
+        << " written, none partly (run again to resume)\n";
+    return 128 + signal;
+}
+
 }  // namespace
 
 Resolution parseResolution(const std::string& text) {
@@ -100,7 +133,9 @@ Command addRender(CLI::App& app) {
     c->add_option("--scale", o->scale, "Scale the resolution, e.g. 0.5")->check(CLI::Range(0.01, 16.0));
     c->add_option("--threads", o->threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
     c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(CLI::NonNegativeNumber);
-    c->add_flag("--overwrite", o->overwrite, "Render frames whose file exists (default: skip them, resuming)");
+    CLI::Option* overwrite =
+        c->add_flag("--overwrite", o->overwrite, "Render every frame, also those whose file is up to date (default: skip them, resuming)");
+    c->add_flag("--skip-existing", o->skipExisting, "Skip every frame whose file exists, without checking what made it")->excludes(overwrite);
     c->add_flag("--quiet", o->quiet, "Print errors only");
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
@@ -147,38 +182,97 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no selected frame is inside the scene's frames");
     }
 
+    // Signals stop the render between tiles and frames, never in the middle of a file
+    const StopOnSignals stopGuard;
+
+    // Temporaries of runs that were killed (SIGKILL, a power loss) are removed first
+    const std::vector<std::string> stale = io::removeStaleTemporaries(pattern);
+    if (!stale.empty() && !options.quiet)
+        err << "keyray: removed " << count(stale.size(), "temporary file", "temporary files") << " left by an interrupted run ("
+            << fs::path(stale.front()).filename().string() << (stale.size() > 1 ? ", ..." : "") << ")\n";
+
     std::unique_ptr<tbb::global_control> threads;
     if (options.threads > 0) threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(options.threads));
 
     const auto start = std::chrono::steady_clock::now();
+
+    // Which frames are done: by default a file counts only when its provenance is the frame that
+    // would be rendered now; a folder or anything else that is not a regular file is an error
+    ProvenanceInputs inputs;
+    inputs.width = settings.width;
+    inputs.height = settings.height;
+    inputs.spp = settings.spp > 0 ? settings.spp : r.spp;
+    inputs.seed = settings.seed >= 0 ? std::uint64_t(settings.seed) : r.seed;
+    inputs.maxBounces = r.maxBounces;
+    inputs.format = ext.substr(1);
+    inputs.aovs = options.aovs;
+    inputs.fixedNoise = options.fixedNoise;
+    inputs.embreeIsa = options.embreeIsa;
+    const std::string sceneHash = sceneContentHash(scene);
+    std::vector<int> todo, skipped;
+    std::vector<std::pair<std::string, std::vector<int>>> reasons;  // why frames are rendered again, in order
+    for (const int frame : frames) {
+        const std::string path = io::framePath(pattern, frame);
+        const bool checkProvenance = !options.overwrite && !options.skipExisting;
+        const io::ExistingImage existing = io::inspectImage(path, kProvenanceAttribute, checkProvenance);
+        if (existing.state == io::ExistingImage::State::NotAFile)
+            throw Error(ErrorKind::CannotCreate, path + ": " + existing.what + " is in the way of frame " + std::to_string(frame) +
+                                                     " (only a regular file is a finished frame); move it away or choose another -o");
+        std::string reason;
+        if (checkProvenance && existing.state == io::ExistingImage::State::Unreadable)
+            reason = "the file cannot be read (" + existing.what + ")";
+        else if (checkProvenance && existing.state == io::ExistingImage::State::Image)
+            reason = existing.attribute.empty()
+                         ? "no keyray provenance in the file (made by an older keyray or another tool)"
+                         : provenanceDifference(makeProvenance(inputs, sceneHash, frame), parseProvenance(existing.attribute));
+        const bool done = existing.state != io::ExistingImage::State::Missing && !options.overwrite && (options.skipExisting || reason.empty());
+        if (done) {
+            skipped.push_back(frame);
+            continue;
+        }
+        todo.push_back(frame);
+        if (reason.empty()) continue;
+        auto same = std::find_if(reasons.begin(), reasons.end(), [&](const auto& entry) { return entry.first == reason; });
+        if (same == reasons.end()) reasons.emplace_back(reason, std::vector<int>{frame});
+        else same->second.push_back(frame);
+    }
+    if (!options.quiet) {
+        if (!skipped.empty())
+            err << "skipped " << count(skipped.size(), "frame", "frames")
+                << (options.skipExisting ? (skipped.size() == 1 ? " that exists (--skip-existing)" : " that exist (--skip-existing)")
+                                         : (skipped.size() == 1 ? " that is up to date" : " that are up to date"))
+                << "\n";
+        for (const auto& [reason, list] : reasons) err << frameList(list) << ": " << reason << "; rendering again\n";
+    }
+
+    if (todo.empty()) return int(kExitOk);
+
     render::Renderer renderer(scene, settings);
     const double buildSeconds = secondsSince(start);
-    Progress progress(err, isatty(STDERR_FILENO) != 0, options.quiet, frames.size());
+    Progress progress(err, isatty(STDERR_FILENO) != 0, options.quiet, todo.size());
     render::FrameStats total;
     double totalWrite = 0;
-    std::size_t rendered = 0, skipped = 0;
+    std::size_t rendered = 0;
     std::uint64_t dropped = 0;
     if (options.stats)
         out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
-            << renderer.renderScene().prototypeCount() << " shapes\n"
+            << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "\n"
             << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
 
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-        const int frame = frames[i];
+    for (std::size_t i = 0; i < todo.size(); ++i) {
+        const int frame = todo[i];
         const std::string path = io::framePath(pattern, frame);
-        if (!options.overwrite && fs::exists(path)) {
-            ++skipped;
-            progress.frameDone("frame " + std::to_string(frame) + ": " + path + " exists, skipped (--overwrite renders it again)");
-            continue;
-        }
+        if (const int signal = stopSignal()) return stoppedBySignal(signal, "before frame " + std::to_string(frame), rendered, err);
         io::createParentFolder(path);
         render::FrameStats stats;
-        const render::Film film = renderer.render(frame, stats, [&](std::size_t done, std::size_t count) {
-            progress.tile(i, done, count, renderer.spp());
-        });
+        const render::Film film = renderer.render(
+            frame, stats, [&](std::size_t done, std::size_t tiles) { progress.tile(i, done, tiles, renderer.spp()); },
+            [] { return stopSignal() != 0; });
+        if (stats.stopped) return stoppedBySignal(stopSignal(), "while rendering frame " + std::to_string(frame), rendered, err);
         const auto writeStart = std::chrono::steady_clock::now();
-        if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8);
-        else io::writeImageAtomically(film.exrImage(options.aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(options.aovs));
+        const std::map<std::string, std::string> metadata{{kProvenanceAttribute, formatProvenance(makeProvenance(inputs, sceneHash, frame))}};
+        if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8, {}, metadata);
+        else io::writeImageAtomically(film.exrImage(options.aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(options.aovs), metadata);
         const double writeSeconds = secondsSince(writeStart);
         ++rendered;
         dropped += stats.droppedSamples;
@@ -193,15 +287,17 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
                 << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
                 << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
                 << ',' << writeSeconds * 1e3 << '\n';
+        // A signal that came while the frame was written: the frame is whole and in place, stop now
+        if (const int signal = stopSignal()) return stoppedBySignal(signal, "after frame " + std::to_string(frame), rendered, err);
     }
     if (options.stats && rendered > 0)
         out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
             << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
             << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << totalWrite * 1e3 << '\n';
-    if (dropped > 0 && !options.quiet) err << "keyray: warning: " << dropped << " NaN or infinite samples were dropped\n";
+    if (dropped > 0 && !options.quiet)
+        err << "keyray: warning: " << count(std::size_t(dropped), "NaN or infinite sample was", "NaN or infinite samples were") << " dropped\n";
     if (!options.quiet)
-        err << "rendered " << rendered << " frame" << (rendered == 1 ? "" : "s") << (skipped ? ", skipped " + std::to_string(skipped) : "")
-            << " in " << duration(secondsSince(start)) << "\n";
+        err << "rendered " << count(rendered, "frame", "frames") << " in " << duration(secondsSince(start)) << "\n";
     return int(kExitOk);
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <chrono>
@@ -88,8 +89,13 @@ TEST(RenderCommand, OneAndTwoThreadsGiveIdenticalBytes) {
                                                       "camera: {position: [0, 0, -5]}\nlights: [{type: point, position: [0, 3, -3], intensity: 5}]\n");
     ASSERT_EQ(runCli({"render", still, "-o", dir.file("still/f_#.exr"), "--quiet"}).code, 0);
     ASSERT_EQ(runCli({"render", still, "-o", dir.file("fixed/f_#.exr"), "--fixed-noise", "--quiet"}).code, 0);
-    EXPECT_NE(readBytes(dir.file("still/f_1.exr")), readBytes(dir.file("still/f_2.exr")));
-    EXPECT_EQ(readBytes(dir.file("fixed/f_1.exr")), readBytes(dir.file("fixed/f_2.exr")));
+    // (pixels, not bytes: each file records its own frame number in its metadata)
+    const auto samePixels = [](const std::string& a, const std::string& b) {
+        OIIO::ImageBuf x(a), y(b);
+        return x.read() && y.read() && OIIO::ImageBufAlgo::compare(x, y, 0.0f, 0.0f).maxerror == 0;
+    };
+    EXPECT_FALSE(samePixels(dir.file("still/f_1.exr"), dir.file("still/f_2.exr")));
+    EXPECT_TRUE(samePixels(dir.file("fixed/f_1.exr"), dir.file("fixed/f_2.exr")));
 }
 
 TEST(RenderCommand, KilledFrameLeavesNoFileAndASecondRunCompletesIt) {
@@ -119,7 +125,7 @@ TEST(RenderCommand, KilledFrameLeavesNoFileAndASecondRunCompletesIt) {
     // The second run skips frame 1 and completes 2 and 3
     const auto resumed = runCli({"render", scene, "-o", pattern});
     ASSERT_EQ(resumed.code, 0) << resumed.err;
-    EXPECT_NE(resumed.err.find("frame 1: " + io::framePath(pattern, 1) + " exists, skipped"), std::string::npos) << resumed.err;
+    EXPECT_EQ(resumed.err.rfind("skipped 1 frame that is up to date\n", 0), 0u) << resumed.err;
     EXPECT_EQ(readBytes(io::framePath(pattern, 1)), first);
     for (int f = 2; f <= 3; ++f) {
         OIIO::ImageBuf image(io::framePath(pattern, f));
