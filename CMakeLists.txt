@@ -145,7 +145,7 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp tests/cli/test_output_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

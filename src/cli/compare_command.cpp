@@ -123,7 +123,7 @@ void writeReport(const std::string& path, std::vector<Row>& rows, const CompareO
         if (!c.problem.empty()) html << htmlEscape(c.problem) << "<br>";
         if (c.pixels)
             html << "mean " << c.meanError << ", RMS " << c.rmsError << ", PSNR " << std::setprecision(4) << c.psnr << " dB, max "
-                 << c.maxError << " at (" << c.maxX << ", " << c.maxY << ", " << c.maxChannel << "), " << c.failing << " pixels over "
+                 << c.maxError << " at (" << c.maxX << ", " << c.maxY << ", " << c.maxChannel << "), " << c.failing << (c.failing == 1 ? " pixel over " : " pixels over ")
                  << o.t.fail << std::setprecision(6) << (c.meanFlip >= 0 ? ", mean FLIP " + formatNumber(c.meanFlip) : "");
         html << "</p>\n<table><tr><th>test</th><th>reference</th><th>difference (scaled to its maximum)</th></tr><tr>";
         for (const auto* image : {&r->test, &r->reference})
@@ -212,17 +212,22 @@ Command addCompare(CLI::App& app) {
                     if (!c.problem.empty()) out << ": " << c.problem;
                     out << "\n";
                 }
-                out << "compare: " << rows.size() << (rows.size() == 1 ? " image" : " frames") << ": " << counts[0] << " pass, "
+                const bool frames = !rows.empty() && rows.front().pair.frame.has_value();
+                out << "compare: " << rows.size() << (frames ? (rows.size() == 1 ? " frame" : " frames") : " image") << ": " << counts[0] << " pass, "
                     << counts[1] << " warn, " << counts[2] << " fail (fail " << formatNumber(o->t.fail) << ", failpercent "
                     << formatNumber(o->t.failPercent) << " %, hardfail " << formatNumber(o->t.hardFail)
                     << (o->metric == "flip" ? ", flipfail " + formatNumber(o->t.flipFail) : "") << ")\n";
 
-                if (!o->diff.empty())
+                if (!o->diff.empty()) {
+                    // Difference images are numbered like the test sequence (diff_0007.png for frame_####.png)
+                    const int padding = io::isSequence(o->test) ? io::sequencePadding(o->test) : 1;
+                    const std::string diffPattern = (fs::path(o->diff) / ("diff_" + std::string(std::size_t(padding), '#') + ".png")).string();
                     for (const Row& row : rows)
                         if (row.result.verdict == io::Verdict::Fail && row.test && row.reference && row.result.pixels)
                             io::writeImageAtomically(io::differenceImage(*row.test, *row.reference),
-                                                     (fs::path(o->diff) / ("diff_" + (row.pair.frame ? std::to_string(*row.pair.frame) : std::string("image")) + ".png")).string(),
+                                                     row.pair.frame ? io::framePath(diffPattern, *row.pair.frame) : (fs::path(o->diff) / "diff_image.png").string(),
                                                      OIIO::TypeDesc::UINT8);
+                }
                 if (!o->report.empty()) writeReport(o->report, rows, *o);
                 return counts[2] ? int(kExitFailure) : int(kExitOk);
             }};

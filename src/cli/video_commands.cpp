@@ -45,7 +45,7 @@ void encode(const std::string& pattern, const std::string& output, double fps, i
     v.crf = crf;
     const io::VideoResult result = io::encodeVideo(pattern, output, v);
     if (!quiet)
-        err << "wrote " << output << ": " << result.frames << " frames from frame " << result.firstFrame << " at " << fps << " fps ("
+        err << "wrote " << output << ": " << result.frames << (result.frames == 1 ? " frame" : " frames") << " from frame " << result.firstFrame << " at " << fps << " fps ("
             << double(result.frames) / fps << " s)\n";
 }
 
