@@ -39,6 +39,7 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 # core only; cli on top), so an include the wrong way fails to link ---
 add_library(keyray_core STATIC
   src/core/text.cpp
+  src/core/signals.cpp
 )
 target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
@@ -72,6 +73,7 @@ target_link_libraries(keyray_render PUBLIC keyray_scene embree TBB::tbb)
 
 add_library(keyray_io STATIC
   src/io/image_file.cpp
+  src/io/atomic_file.cpp
   src/io/plot.cpp
   src/io/sequence.cpp
   src/io/compare.cpp
@@ -85,6 +87,7 @@ add_library(keyray_cli STATIC
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
   src/cli/render_command.cpp
+  src/cli/provenance.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
   src/cli/help_command.cpp
@@ -127,7 +130,8 @@ if(KEYRAY_BUILD_TESTS)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp)
+  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
+    tests/render/test_outputs.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
@@ -138,11 +142,12 @@ if(KEYRAY_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
-  add_executable(test_io tests/io/test_compare.cpp)
+  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp tests/cli/test_turntable.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp
+    tests/cli/test_turntable.cpp tests/cli/test_output_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
