@@ -21,6 +21,28 @@ glm::dvec3 orthonormalUp(const glm::dvec3& up, const glm::dvec3& tangent) {
     return glm::normalize(u - glm::dot(u, tangent) * tangent);
 }
 
+/// How far the reference up follows the camera's `up` rather than the carried frame, from how far
+/// \p axis (the path's tangent or the view direction) is from `up`: 1 up to 60 degrees from
+/// vertical, 0 within 10 degrees of it, smooth in between.
+double levelWeight(const glm::dvec3& up, const glm::dvec3& axis) {
+    const double s = glm::length(glm::cross(glm::normalize(up), axis));  // sine of the angle to vertical
+    const double x = std::clamp((s - 0.17) / (0.5 - 0.17), 0.0, 1.0);
+    return x * x * (3 - 2 * x);
+}
+
+/// \p carried turned about \p axis towards \p up made perpendicular to it, by the fraction
+/// levelWeight: the level up where the axis is well away from vertical, the carried one near it.
+glm::dvec3 levelUp(const glm::dvec3& carried, const glm::dvec3& up, const glm::dvec3& axis) {
+    const glm::dvec3 from = orthonormalUp(carried, axis);
+    const double w = levelWeight(up, axis);
+    if (w <= 0) return from;
+    const glm::dvec3 to = orthonormalUp(up, axis);
+    if (w >= 1) return to;
+    const double angle = std::atan2(glm::dot(glm::cross(from, to), axis), glm::dot(from, to));
+    const glm::dvec3 side = glm::cross(axis, from);
+    return glm::normalize(std::cos(w * angle) * from + std::sin(w * angle) * side);
+}
+
 std::size_t segmentOf(const std::vector<double>& values, double v) {
     const auto it = std::upper_bound(values.begin(), values.end(), v);
     return std::size_t(std::clamp<std::ptrdiff_t>(it - values.begin() - 1, 0, std::ptrdiff_t(values.size()) - 2));
@@ -64,7 +86,11 @@ std::shared_ptr<const PathTable> buildPathTable(const Vec3Channel& points, const
                 const double c2 = glm::dot(v2, v2);
                 r = c2 > 0 ? rL - (2 / c2) * glm::dot(v2, rL) * v2 : rL;
             }
-            r = orthonormalUp(r, next);
+            // A rotation-minimising frame alone drifts from level on a path that turns while it
+            // climbs or dives (its holonomy: tens of degrees over a descending then climbing turn),
+            // which reads as a tilted horizon; so it only carries the up where the path is near
+            // vertical and `up` perpendicular to it is undefined or unstable
+            r = levelUp(r, up, next);
             tangent = next;
             length += std::sqrt(c1);
         }
@@ -143,7 +169,11 @@ RigPose evaluateRig(const SceneDesc& scene, const std::vector<glm::dmat4>& world
             length = lengthAtTime(table, time);
         }
         pose.target = positionAtLength(p, length + std::max(1e-3, p.lookAhead.value(time)));
+        // Level about the view direction itself (the look-ahead point is off the tangent in turns),
+        // so the roll below is the whole angle between the camera's up and the level up
+        const glm::dvec3 forward = pose.target - pose.position;
         pose.up = upAtLength(table, length);
+        if (glm::length(forward) > 0) pose.up = levelUp(pose.up, c.up.value(time), glm::normalize(forward));
         // Bank like an aircraft in a coordinated turn, tan(roll) = v^2 k / g, bounded
         const double delta = std::max(1e-3, 0.01 * table.total());
         const glm::dvec3 a = positionAtLength(p, length - delta), m = positionAtLength(p, length), b = positionAtLength(p, length + delta);

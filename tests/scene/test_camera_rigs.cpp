@@ -98,6 +98,52 @@ camera:
     }
 }
 
+/// The camera's roll about its view direction, from level: the signed angle from `up` made
+/// perpendicular to the view to the camera's up (radians), positive when the up leans to the left as
+/// the rig's roll is.
+double rollFromLevel(const CameraState& c, const glm::dvec3& up = {0, 1, 0}) {
+    const glm::dvec3 level = glm::normalize(up - glm::dot(up, c.forward) * c.forward);
+    return std::atan2(glm::dot(glm::cross(c.up, level), c.forward), glm::dot(level, c.up));
+}
+
+TEST(PathRig, TheFlythroughBanksWithinItsBoundAtEveryFrame) {
+    // Its path dives into a left turn and climbs out of a right one: a rotation-minimising frame
+    // alone drifts from level there by tens of degrees (frames 100-120 showed the ground tilted 30-50)
+    const SceneDesc s = loadScene(KEYRAY_SOURCE_DIR "/scenes/flythrough.yaml");
+    const double limit = glm::radians(s.camera.path.bank.value(0));
+    double largest = 0;
+    for (double f = s.render.firstFrame; f <= s.render.lastFrame; f += 0.25) {
+        const double roll = rollFromLevel(evaluate(s, f).camera);
+        EXPECT_LE(std::fabs(roll), limit + 1e-9) << "frame " << f << ": roll " << glm::degrees(roll);
+        largest = std::max(largest, std::fabs(roll));
+    }
+    EXPECT_GT(largest, glm::radians(2.0));  // it does bank
+}
+
+TEST(PathRig, ATightClimbingTurnBanksExactlyToItsBound) {
+    // A descending tight right turn into a climbing tight left one, fast: the coordinated-turn angle
+    // is far past the bound, so the roll must sit at the bound, and never past it
+    const SceneDesc s = parse(R"(keyray: 1
+render: {frames: [1, 60], fps: 24}
+camera:
+  path:
+    points: {interpolation: catmull-rom, keys: [[1, [0, 30, 0]], [10, [20, 22, 0]], [20, [24, 16, 12]], [30, [16, 12, 20]], [40, [10, 18, 30]], [50, [16, 26, 40]], [60, [30, 34, 42]]]}
+    ease: 0
+    bank: 12
+    look_ahead: 4
+)");
+    double largest = 0;
+    for (double f = 1; f <= 60; f += 0.25) {
+        const CameraState c = evaluate(s, f).camera;
+        const double roll = rollFromLevel(c);
+        EXPECT_LE(std::fabs(roll), glm::radians(12.0) + 1e-9) << "frame " << f << ": roll " << glm::degrees(roll);
+        // the roll the rig reports is the roll the camera has
+        EXPECT_NEAR(roll, evaluateRig(s, worldTransforms(s, s.render.timeOfFrame(f)), f).roll, 1e-9) << f;
+        largest = std::max(largest, std::fabs(roll));
+    }
+    EXPECT_NEAR(largest, glm::radians(12.0), 1e-6);
+}
+
 TEST(PathRig, Errors) {
     try {
         parse("keyray: 1\ncamera: {position: [0, 0, 0], orbit: {radius: 2}}\n");
