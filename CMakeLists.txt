@@ -53,6 +53,7 @@ add_library(keyray_scene STATIC
   src/scene/channels.cpp
   src/scene/mesh_files.cpp
   src/scene/camera_rigs.cpp
+  src/scene/camera_clearance.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
   src/scene/reference.cpp
@@ -138,11 +139,18 @@ if(KEYRAY_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
+  # Every frame of every example scene: rendered tiny, each read back and refused when black, one
+  # colour or NaN
+  add_test(NAME render.every_frame
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/every_frame.sh $<TARGET_FILE:keyray> ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_BINARY_DIR}/every-frame)
+  set_tests_properties(render.every_frame PROPERTIES TIMEOUT 120)
+
   add_executable(test_io tests/io/test_compare.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
-  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)
+  add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp
+    tests/cli/test_camera_commands.cpp)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

@@ -14,7 +14,7 @@ camera:
   path:
     points:
       interpolation: catmull-rom
-      keys: [[1, [-30, 16, -55]], [25, [0, 6, -46]], [55, [0, 2.4, -12]], [75, [0, 2.4, 10]], [92, [0, 8.5, 24]], [120, [22, 16, 44]]]
+      keys: [[1, [-30, 16, -58]], [24, [0, 7.5, -52]], [36, [0, 4.8, -41]], [55, [0, 2.4, -12]], [75, [0, 2.4, 10]], [90, [0, 8, 32]], [105, [14, 13, 46]], [120, [30, 13, 32]]]
     ease: 0.15
     look_ahead: 6
     bank: 12
@@ -36,7 +36,7 @@ materials:
   plaster: {type: diffuse, color: [0.75, 0.72, 0.66]}
   glass: {type: metal, color: [0.6, 0.7, 0.8], roughness: 0.15}
 objects:
-  - {name: ground, shape: {type: plane, size: 400}, material: {color: [0.32, 0.33, 0.3]}}
+  - {name: ground, shape: {type: plane, size: 4000}, material: {color: [0.32, 0.33, 0.3]}}
   - array: {count: [16, 1, 16], spacing: [5, 0, 5], seed: 1, scale_jitter: [0, 2.5, 0],
             colors: ["#d8cbb3", "#c4b59c", "#b9c0c4", "#e0d6c8", "#a89f94"]}
     object: {name: house, shape: {type: box, size: [2.8, 1.6, 2.8]}, position: [0, 0.8, 0], material: plaster}

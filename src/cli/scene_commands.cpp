@@ -5,6 +5,7 @@
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/scene/camera_clearance.hpp>
 #include <keyray/scene/channels.hpp>
 #include <keyray/scene/loader.hpp>
 #include <keyray/io/plot.hpp>
@@ -107,12 +108,14 @@ Command addValidate(CLI::App& app) {
     CLI::App* command = app.add_subcommand("validate", "Load and check a scene; print a summary, render nothing");
     command->add_option("scene", o->scene, "Scene file (.yaml)")->required();
     command->add_flag("--channels", o->channels, "List every channel name (for eval and plot)");
-    return {command, [o](std::ostream& out, std::ostream&) {
+    return {command, [o](std::ostream& out, std::ostream& err) {
                 const scene::SceneDesc scene = scene::loadScene(o->scene);
                 const auto channels = scene::listChannels(scene);
                 printSummary(scene, channels, out);
                 if (o->channels)
                     for (const auto& c : channels) out << "  " << c.name << (c.animated && !c.keyTimes.empty() ? "  (animated)" : "") << "\n";
+                // Valid, but a frame would show the inside of an object or one surface filling the view
+                for (const auto& problem : scene::checkCameraClearance(scene)) err << "keyray: warning: " << problem.message() << "\n";
                 return int(kExitOk);
             }};
 }

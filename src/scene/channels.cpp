@@ -1,5 +1,8 @@
+#include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/channels.hpp>
 #include <keyray/scene/snapshot.hpp>
+
+#include <glm/trigonometric.hpp>
 
 namespace keyray::scene {
 namespace {
@@ -74,24 +77,36 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
     const CameraDesc& camera = scene.camera;
     if (camera.rig == CameraRig::Free) {
         out.push_back(named("camera.position", camera.position, kXyz));
+        if (camera.lookAtObject >= 0)
+            out.push_back(worldPosition(scene, std::size_t(camera.lookAtObject), "camera.look_at"));
+        else
+            out.push_back(named("camera.look_at", camera.lookAt, kXyz));
+        out.push_back(named("camera.up", camera.up, kXyz));
     } else {
-        // The rig's result, evaluated as the renderer does
-        NamedChannel c;
-        c.name = "camera.position";
-        c.components = kXyz;
-        c.animated = true;
-        c.evaluate = [&scene](double t) {
-            const glm::dvec3 p = evaluate(scene, scene.render.frameOfTime(t)).camera.position;
-            return std::vector<double>{p.x, p.y, p.z};
+        // The rig's results, evaluated as the renderer does: position, the point it looks at, the
+        // camera's up after banking, and the bank (roll about the view, degrees)
+        auto rigValue = [&scene](std::string name, std::vector<std::string> columns, auto get) {
+            NamedChannel c;
+            c.name = std::move(name);
+            c.components = std::move(columns);
+            c.animated = true;
+            c.evaluate = [&scene, get](double t) { return get(scene, scene.render.frameOfTime(t)); };
+            return c;
         };
-        out.push_back(std::move(c));
+        out.push_back(rigValue("camera.position", kXyz, [](const SceneDesc& s, double frame) {
+            return components(evaluate(s, frame).camera.position);
+        }));
         if (camera.rig == CameraRig::Path) out.push_back(named("camera.path.points", camera.path.points, kXyz));
+        out.push_back(rigValue("camera.look_at", kXyz, [](const SceneDesc& s, double frame) {
+            return components(evaluateRig(s, worldTransforms(s, s.render.timeOfFrame(frame)), frame).target);
+        }));
+        out.push_back(rigValue("camera.up", kXyz, [](const SceneDesc& s, double frame) {
+            return components(evaluate(s, frame).camera.up);
+        }));
+        out.push_back(rigValue("camera.roll", kValue, [](const SceneDesc& s, double frame) {
+            return components(glm::degrees(evaluateRig(s, worldTransforms(s, s.render.timeOfFrame(frame)), frame).roll));
+        }));
     }
-    if (camera.lookAtObject >= 0)
-        out.push_back(worldPosition(scene, std::size_t(camera.lookAtObject), "camera.look_at"));
-    else
-        out.push_back(named("camera.look_at", camera.lookAt, kXyz));
-    out.push_back(named("camera.up", camera.up, kXyz));
     out.push_back(named("camera.fov", camera.fov, kValue));
 
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
