@@ -48,4 +48,13 @@ std::string formatNumber(double value) {
     return std::string(buffer, result.ptr);
 }
 
+std::optional<std::pair<int, int>> parseWidthHeight(std::string_view text) {
+    auto digits = [](std::string_view part) {
+        return !part.empty() && part.size() <= 5 && part.find_first_not_of("0123456789") == std::string_view::npos;
+    };
+    const std::size_t x = text.find('x');
+    if (x == std::string_view::npos || !digits(text.substr(0, x)) || !digits(text.substr(x + 1))) return std::nullopt;
+    return std::pair<int, int>(std::stoi(std::string(text.substr(0, x))), std::stoi(std::string(text.substr(x + 1))));
+}
+
 }  // namespace keyray

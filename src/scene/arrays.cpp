@@ -31,8 +31,8 @@ void readArray(const Loader& L, const Node& node, const std::string& path, std::
         count = vec3(L, *n, a.path("count"));
         for (int i = 0; i < 3; ++i)
             if (count[i] < 1 || count[i] != std::floor(count[i]) || count[i] > 1000)
-                L.fail(*n->items[std::size_t(i)], indexPath(a.path("count"), std::size_t(i)), "expected a whole number from 1 to 1000");
-        if (count.x * count.y * count.z > 100000) L.fail(*n, a.path("count"), "more than 100,000 elements");
+                L.fail(*n->items[std::size_t(i)], indexPath(a.path("count"), std::size_t(i)), "expected a whole number from 1 to 1000, got " + n->items[std::size_t(i)]->text);
+        if (count.x * count.y * count.z > 100000) L.fail(*n, a.path("count"), "expected at most 100,000 elements in all, got " + std::to_string(long(count.x * count.y * count.z)));
     }
     if (const Node* n = a.get("spacing")) spacing = vec3(L, *n, a.path("spacing"));
     if (const Node* n = a.get("origin")) origin = vec3(L, *n, a.path("origin"));

@@ -123,7 +123,7 @@ ChannelType keyedChannel(const Loader& L, const Node& node, const std::string& p
     const std::string keysPath = map.path("keys");
     map.finish();
     if (keysNode.kind != Kind::Sequence || keysNode.items.empty())
-        L.fail(keysNode, keysPath, "expected a list of keys, got " + describe(keysNode));
+        L.fail(keysNode, keysPath, "expected a list of keys " + std::string(form.list) + ", got " + describe(keysNode));
 
     std::vector<KeyType> keys;
     std::vector<double> times;

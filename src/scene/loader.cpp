@@ -31,20 +31,35 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (!node) return;
     MapReader map(L, *node, "render");
     if (const Node* n = map.get("resolution")) {
-        numbers<2>(L, *n, map.path("resolution"));  // checks that it is a list of 2 numbers
-        for (int i = 0; i < 2; ++i) {
-            const Node& item = *n->items[std::size_t(i)];
-            const long v = integer(L, item, indexPath(map.path("resolution"), std::size_t(i)), 1);
-            if (v > 32768) L.fail(item, indexPath(map.path("resolution"), std::size_t(i)), "expected at most 32768 pixels, got " + item.text);
-            (i == 0 ? r.width : r.height) = int(v);
+        // [width, height], or WIDTHxHEIGHT as the command line's --resolution takes it
+        const std::string path = map.path("resolution");
+        const std::string form = "expected [width, height] or WIDTHxHEIGHT, e.g. [640, 360] or 640x360, got ";
+        auto checkSize = [&](const Node& at, const std::string& p, long v) {
+            if (v < 1 || v > 32768) L.fail(at, p, "expected a size of 1 to 32768 pixels, got " + std::to_string(v));
+            return int(v);
+        };
+        if (n->kind == Kind::Scalar && n->plain) {
+            const auto size = parseWidthHeight(n->text);
+            if (!size) L.fail(*n, path, form + describe(*n));
+            r.width = checkSize(*n, path, size->first);
+            r.height = checkSize(*n, path, size->second);
+        } else {
+            if (n->kind != Kind::Sequence || n->items.size() != 2) L.fail(*n, path, form + describe(*n));
+            for (std::size_t i = 0; i < 2; ++i) {
+                const Node& item = *n->items[i];
+                const std::string p = indexPath(path, i);
+                (i == 0 ? r.width : r.height) = checkSize(item, p, integer(L, item, p, 1));
+            }
         }
     }
     if (const Node* n = map.get("frames")) {
         const std::string path = map.path("frames");
+        const std::string form = "expected [first, last], e.g. [1, 48], or one frame, got ";
         if (n->kind == Kind::Scalar) {
+            if (!isNumber(*n)) L.fail(*n, path, form + describe(*n));
             r.firstFrame = r.lastFrame = int(integer(L, *n, path, -1'000'000));
         } else {
-            numbers<2>(L, *n, path);
+            if (n->kind != Kind::Sequence || n->items.size() != 2) L.fail(*n, path, form + describe(*n));
             r.firstFrame = int(integer(L, *n->items[0], indexPath(path, 0), -1'000'000));
             r.lastFrame = int(integer(L, *n->items[1], indexPath(path, 1), -1'000'000));
             if (r.lastFrame < r.firstFrame)
@@ -100,7 +115,7 @@ void readShapeParam(const Loader& L, MapReader& map, K& shape, const shapes::Sha
             value = vec3(L, *n, p);
         }
         for (int i = 0; i < 3; ++i)
-            if (value[i] <= 0) L.fail(*n, p, "sizes must be positive");
+            if (value[i] <= 0) L.fail(*n, p, "expected sizes > 0, got " + formatNumber(value[i]));
     } else if constexpr (std::is_same_v<T, std::string>) {
         value = L.resolve(text(L, *n, p));
     } else {

@@ -70,6 +70,13 @@ std::string indexPath(const std::string& path, std::size_t i) { return path + "[
 
 // --- Scalar values ---
 
+bool isNumber(const Node& node) {
+    if (node.kind != Kind::Scalar || !node.plain || node.text.empty()) return false;
+    char* end = nullptr;
+    std::strtod(node.text.c_str(), &end);
+    return *end == '\0' || node.text == ".nan" || node.text == ".inf" || node.text == "-.inf";
+}
+
 double number(const Loader& L, const Node& node, const std::string& path) {
     if (node.kind == Kind::Scalar && node.plain) {
         std::string lower = node.text;
@@ -132,7 +139,7 @@ glm::dvec3 color(const Loader& L, const Node& node, const std::string& path) {
         L.fail(node, path, "expected a colour (a list of 3 numbers, linear RGB, or \"#rrggbb\"), got " + describe(node));
     const glm::dvec3 c = vec3(L, node, path);
     for (int i = 0; i < 3; ++i)
-        if (c[i] < 0) L.fail(*node.items[std::size_t(i)], indexPath(path, std::size_t(i)), "colour components must be >= 0");
+        if (c[i] < 0) L.fail(*node.items[std::size_t(i)], indexPath(path, std::size_t(i)), "expected a colour component >= 0, got " + node.items[std::size_t(i)]->text);
     return c;
 }
 

@@ -84,6 +84,9 @@ std::string indexPath(const std::string& path, std::size_t i);
 
 // --- Scalar values ---
 
+/// Whether \p node is written as a number (a plain scalar that reads as one, NaN and infinity included:
+/// number() refuses those with their own message).
+bool isNumber(const Node& node);
 double number(const Loader& L, const Node& node, const std::string& path);
 long integer(const Loader& L, const Node& node, const std::string& path, long minimum);
 bool boolean(const Loader& L, const Node& node, const std::string& path);

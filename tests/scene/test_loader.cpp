@@ -2,6 +2,7 @@
 // parenting, and the example scenes of scenes/.
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/text.hpp>
 #include <keyray/scene/channels.hpp>
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/snapshot.hpp>
@@ -44,6 +45,18 @@ render: {resolution: [320, 180], frames: [10, 20], fps: 30, spp: 4, max_bounces:
     EXPECT_EQ(s.render.filter, PixelFilter::Box);
     EXPECT_EQ(s.render.exposure, -1);
     EXPECT_DOUBLE_EQ(s.render.timeOfFrame(13), 0.1);
+}
+
+TEST(Loader, ResolutionAsTheCommandLineWritesIt) {
+    // WIDTHxHEIGHT, as --resolution takes it, read by the same parser (keyray::parseWidthHeight)
+    const SceneDesc s = parse("keyray: 1\nrender: {resolution: 480x270, frames: 7}\n");
+    EXPECT_EQ(s.render.width, 480);
+    EXPECT_EQ(s.render.height, 270);
+    EXPECT_EQ(s.render.firstFrame, 7);
+    EXPECT_EQ(s.render.lastFrame, 7);
+    EXPECT_EQ(parseWidthHeight("480x270"), std::make_optional(std::pair<int, int>(480, 270)));
+    for (const char* bad : {"480X270", "480x", "x270", "480x270x2", " 480x270", "480 x 270", "123456x1", "-4x3", ""})
+        EXPECT_FALSE(parseWidthHeight(bad)) << bad;
 }
 
 TEST(Loader, ChannelsMatchTheSplineModule) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace keyray {
@@ -18,6 +19,11 @@ std::optional<std::string> closest(std::string_view word, const std::vector<std:
 
 /// The extension of \p path, lower case, with its dot (".png"); empty when there is none.
 std::string lowerExtension(const std::string& path);
+
+/// An image size written WIDTHxHEIGHT ("640x360", as `--resolution` and the scene's `resolution`
+/// take it): the two whole numbers (up to 5 digits each), or nullopt for text of another form. The
+/// caller checks the range.
+std::optional<std::pair<int, int>> parseWidthHeight(std::string_view text);
 
 /// The shortest decimal text that reads back as exactly \p value.
 std::string formatNumber(double value);
