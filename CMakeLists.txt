@@ -119,6 +119,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_loader_errors.cpp
     tests/scene/test_snapshot.cpp
     tests/scene/test_mesh_files.cpp
+    tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_reference.cpp

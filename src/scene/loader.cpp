@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -103,23 +104,39 @@ void readShapeParam(const Loader& L, MapReader& map, K& shape, const shapes::Sha
             if (value[i] <= 0) L.fail(*n, p, "sizes must be positive");
     } else if constexpr (std::is_same_v<T, std::string>) {
         value = L.resolve(text(L, *n, p));
+    } else if constexpr (std::is_same_v<T, shapes::Smoothing>) {
+        const bool word = n->kind == Kind::Scalar && n->plain && !n->text.empty() && std::isalpha(static_cast<unsigned char>(n->text[0]));
+        if (word) {
+            value = {boolean(L, *n, p), 180};
+        } else {
+            const double angle = number(L, *n, p);
+            if (angle < 0 || angle > 180) L.fail(*n, p, "expected true, false or an angle in degrees in [0, 180], got " + n->text);
+            value = {true, angle};
+        }
     } else {
-        static_assert(std::is_same_v<T, long>, "a shape parameter is a length, a size, a file or a count");
+        static_assert(std::is_same_v<T, long>, "a shape parameter is a length, a size, a file, a count or a smoothing");
         value = integer(L, *n, p, param.min);
         if (value > param.max) L.fail(*n, p, "expected at most " + std::to_string(param.max) + ", got " + n->text);
     }
 }
 
-/// The triangles of a shape read from a file, read once per file (and tessellation).
+/// The triangles of a shape read from a file, read once per file and tessellation (patches) or smoothing
+/// (OBJ): two objects that smooth one file differently get triangles of their own.
 template <typename K>
 void loadShapeMesh(const Loader& L, MapReader& map, K& shape) {
     if constexpr (K::kSource != shapes::MeshSource::None) {
-        int tessellation = 0;
-        if constexpr (K::kSource == shapes::MeshSource::BezierPatches) tessellation = int(shape.tessellation);
-        auto& cached = L.meshes[{shape.file, tessellation}];
+        int variant = 0;  // the cache key's second half: the tessellation, or the smoothing in micro-degrees (-1: off)
+        shapes::Smoothing smoothing;
+        if constexpr (K::kSource == shapes::MeshSource::BezierPatches) variant = int(shape.tessellation);
+        if constexpr (K::kSource == shapes::MeshSource::Obj) {
+            smoothing = shape.smooth;
+            variant = smoothing.on ? int(std::lround(smoothing.angle * 1e6)) : -1;
+        }
+        auto& cached = L.meshes[{shape.file, variant}];
         if (!cached) {
             try {
-                cached = K::kSource == shapes::MeshSource::Obj ? loadObj(shape.file) : tessellate(readBezierPatches(shape.file), tessellation);
+                cached = K::kSource == shapes::MeshSource::Obj ? loadObj(shape.file, smoothing, progressFromEnvironment())
+                                                               : tessellate(readBezierPatches(shape.file), variant);
             } catch (const Error& e) {
                 // Where in the scene the file was named, then what is wrong with it
                 const Node& file = *map.get("file");

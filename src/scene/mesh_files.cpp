@@ -6,12 +6,21 @@
 
 #include <glm/geometric.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
+#include <functional>
+#include <iostream>
+#include <numeric>
 #include <sstream>
+#include <string_view>
 
 namespace keyray::scene {
 namespace {
@@ -64,37 +73,196 @@ glm::dvec3 combine(const BezierPatch& p, const std::array<double, 4>& bu, const 
 
 }  // namespace
 
-/// tinyobjloader reads an unparseable or non-finite number ("nan", "1e999", "x") as 0 without a word:
-/// check every number of the vertex lines first
-void checkObjNumbers(const std::string& path) {
-    std::ifstream in(path);
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+std::string readWhole(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot be read");
-    std::string line;
-    for (long number = 1; std::getline(in, line); ++number) {
-        std::istringstream words(line);
-        std::string keyword;
-        words >> keyword;
-        if (keyword != "v" && keyword != "vn" && keyword != "vt") continue;
-        for (std::string word; words >> word;) {
-            const char* begin = word.c_str();
-            char* end = nullptr;
-            const double value = std::strtod(begin, &end);
-            if (end == begin || *end != '\0') fail(path + ":" + std::to_string(number), "expected a number, got '" + word + "'");
-            if (!std::isfinite(value)) fail(path + ":" + std::to_string(number), "expected a finite number, got '" + word + "'");
-        }
+    std::string text;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(0, std::ios::beg);
+    if (size > 0) {
+        text.resize(std::size_t(size));
+        if (!in.read(text.data(), size)) throw Error(ErrorKind::Io, path + ": cannot be read to the end");
     }
+    return text;
 }
 
-std::shared_ptr<const MeshData> loadObj(const std::string& path) {
+/// A number without exponent ("-0.25", "3.", ".5"), short enough to be finite: what exporters write,
+/// checked without strtod's cost
+bool plainDecimal(const char* begin, const char* end) {
+    const char* p = begin;
+    if (p < end && (*p == '-' || *p == '+')) ++p;
+    std::size_t digits = 0;
+    bool point = false;
+    for (; p < end; ++p) {
+        if (*p >= '0' && *p <= '9') ++digits;
+        else if (*p == '.' && !point) point = true;
+        else return false;
+    }
+    return digits > 0 && end - begin < 300;
+}
+
+/// tinyobjloader reads an unparseable or non-finite number ("nan", "1e999", "x") as 0 without a word:
+/// check every number of the vertex lines first. Counts the triangles the faces will fan into.
+std::size_t checkObjNumbers(const std::string& path, const std::string& text) {
+    std::size_t triangles = 0;
+    const char* p = text.c_str();
+    const char* const end = p + text.size();
+    for (long number = 1; p < end; ++number) {
+        const char* eol = static_cast<const char*>(std::memchr(p, '\n', std::size_t(end - p)));
+        if (!eol) eol = end;
+        while (p < eol && space(*p)) ++p;
+        const char* keyword = p;
+        while (p < eol && !space(*p)) ++p;
+        const std::string_view word(keyword, std::size_t(p - keyword));
+        if (word == "f") {
+            std::size_t corners = 0;
+            for (;;) {
+                while (p < eol && space(*p)) ++p;
+                if (p == eol) break;
+                ++corners;
+                while (p < eol && !space(*p)) ++p;
+            }
+            if (corners > 2) triangles += corners - 2;
+        } else if (word == "v" || word == "vn" || word == "vt") {
+            for (;;) {
+                while (p < eol && space(*p)) ++p;
+                if (p == eol) break;
+                const char* begin = p;
+                while (p < eol && !space(*p)) ++p;
+                if (plainDecimal(begin, p)) continue;
+                // strtod stops at the white space or line end after the word at the latest
+                char* stop = nullptr;
+                const double value = std::strtod(begin, &stop);
+                if (stop != p) fail(path + ":" + std::to_string(number), "expected a number, got '" + std::string(begin, p) + "'");
+                if (!std::isfinite(value))
+                    fail(path + ":" + std::to_string(number), "expected a finite number, got '" + std::string(begin, p) + "'");
+            }
+        }
+        p = eol + 1;
+    }
+    return triangles;
+}
+
+std::string triangleCount(std::size_t n) {
+    char text[32];
+    if (n >= 100'000) std::snprintf(text, sizeof text, "%.1f M", double(n) / 1e6);
+    else std::snprintf(text, sizeof text, "%zu", n);
+    return text;
+}
+
+/// Reports one file's progress as LoadProgress asks, as a fraction of the whole load
+class Reporter {
+public:
+    Reporter(const LoadProgress& how, const std::string& path)
+        : how_(how), out_(how.out ? *how.out : std::cerr), name_(fs::path(path).filename().string()), start_(Clock::now()) {}
+    Reporter(const Reporter&) = delete;
+    Reporter& operator=(const Reporter&) = delete;
+    ~Reporter() {
+        if (printed_ && how_.terminal && !finished_) out_ << std::endl;  // an error follows on a line of its own
+    }
+
+    void triangles(std::size_t n) { triangles_ = n; }
+
+    void at(double fraction) {
+        if (how_.when == LoadProgress::When::Never || triangles_ == 0) return;
+        if (how_.when == LoadProgress::When::Auto && (!how_.terminal || seconds(Clock::now() - start_) < how_.delay)) return;
+        const int percent = std::clamp(int(fraction * 100), 0, 100);
+        if (printed_ && (how_.terminal ? percent == percent_ : percent / 10 == percent_ / 10)) return;
+        percent_ = percent;
+        printed_ = true;
+        const std::string line = "reading " + name_ + ": " + triangleCount(triangles_) + " triangles, " + std::to_string(percent) + " %";
+        if (how_.terminal) out_ << '\r' << line << std::flush;
+        else out_ << line << std::endl;
+    }
+
+    void finish() {
+        at(1.0);
+        if (printed_ && how_.terminal) out_ << std::endl;
+        finished_ = true;
+    }
+
+private:
+    static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+    const LoadProgress& how_;
+    std::ostream& out_;
+    std::string name_;
+    Clock::time_point start_;
+    std::size_t triangles_ = 0;
+    int percent_ = -1;
+    bool printed_ = false, finished_ = false;
+};
+
+/// The file's bytes as a stream for tinyobjloader, in chunks, reporting how far it has read
+class ProgressBuffer : public std::streambuf {
+public:
+    ProgressBuffer(std::string& text, std::function<void(double)> report) : text_(text), report_(std::move(report)) {}
+
+protected:
+    int_type underflow() override {
+        if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+        if (next_ >= text_.size()) return traits_type::eof();
+        const std::size_t n = std::min(kChunk, text_.size() - next_);
+        char* begin = text_.data() + next_;
+        setg(begin, begin, begin + n);
+        next_ += n;
+        report_(double(next_) / double(text_.size()));
+        return traits_type::to_int_type(*begin);
+    }
+
+private:
+    static constexpr std::size_t kChunk = std::size_t(1) << 20;
+    std::string& text_;
+    std::function<void(double)> report_;
+    std::size_t next_ = 0;
+};
+
+// How the load's time divides between its steps, for the progress (measured on a 1 M triangle sphere)
+constexpr double kScanned = 0.1, kParsed = 0.8;
+
+/// Union-find over the few corners around one vertex
+unsigned root(std::vector<unsigned>& parent, unsigned i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+}  // namespace
+
+LoadProgress progressFromEnvironment() {
+    LoadProgress progress;
+    const char* value = std::getenv("KEYRAY_PROGRESS");
+    const std::string when = value ? value : "";
+    progress.when = when == "0" ? LoadProgress::When::Never : when == "1" ? LoadProgress::When::Always : LoadProgress::When::Auto;
+    progress.terminal = isatty(STDERR_FILENO) != 0;
+    return progress;
+}
+
+std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::Smoothing& smoothing, const LoadProgress& progress) {
     requireFile(path);
-    checkObjNumbers(path);
+    std::string text = readWhole(path);
+    Reporter report(progress, path);
+    report.triangles(checkObjNumbers(path, text));
+    report.at(kScanned);
+
     tinyobj::attrib_t attrib;
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    const std::string base = fs::path(path).parent_path().string();
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, path.c_str(), base.empty() ? nullptr : (base + "/").c_str(), true))
-        fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
+    {
+        ProgressBuffer buffer(text, [&](double f) { report.at(kScanned + (kParsed - kScanned) * f); });
+        std::istream in(&buffer);
+        const std::string base = fs::path(path).parent_path().string();
+        tinyobj::MaterialFileReader materialReader(base.empty() ? "" : base + "/");
+        if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true))
+            fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
+    }
+    std::string().swap(text);
 
     const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3;
     for (std::size_t v = 0; v < vertexCount; ++v)
@@ -107,19 +275,24 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path) {
     auto position = [&](int i) { return glm::vec3(attrib.vertices[3 * std::size_t(i)], attrib.vertices[3 * std::size_t(i) + 1], attrib.vertices[3 * std::size_t(i) + 2]); };
     auto normal = [&](int i) { return glm::vec3(attrib.normals[3 * std::size_t(i)], attrib.normals[3 * std::size_t(i) + 1], attrib.normals[3 * std::size_t(i) + 2]); };
 
-    // A vertex per distinct (position, normal source): a file normal, a smoothing group, or the face
+    // The triangles kept (degenerate ones dropped): per corner its position and file normal (-1: none),
+    // per triangle its smoothing group and its normal times twice its area
     auto mesh = std::make_shared<MeshData>();
-    std::map<std::tuple<int, long, long>, unsigned> vertexOf;
-    std::map<std::pair<int, unsigned>, glm::vec3> smoothNormal;  // (position, group) -> area-weighted sum
-    struct Corner { int position; long normalKey; long group; };
-    std::vector<std::array<Corner, 3>> triangles;
-    std::vector<glm::vec3> faceNormals;
-    std::map<int, std::size_t> materialUse;
+    std::vector<int> cornerPosition, cornerNormal;
+    std::vector<unsigned> groupOf;
+    std::vector<glm::vec3> areaNormal;
+    std::size_t faces = 0;
+    for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
+    cornerPosition.reserve(3 * faces);
+    cornerNormal.reserve(3 * faces);
+    groupOf.reserve(faces);
+    areaNormal.reserve(faces);
+    std::vector<std::size_t> materialUse(materials.size(), 0);
     std::size_t face = 0;
     for (const tinyobj::shape_t& shape : shapes) {
         const auto& m = shape.mesh;
         for (std::size_t f = 0; f < m.num_face_vertices.size(); ++f, ++face) {
-            std::array<Corner, 3> tri;
+            int positions[3];
             for (int k = 0; k < 3; ++k) {
                 const tinyobj::index_t& idx = m.indices[3 * f + std::size_t(k)];
                 if (idx.vertex_index < 0 || std::size_t(idx.vertex_index) >= vertexCount)
@@ -131,44 +304,134 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path) {
                                    " is out of range (the file has " + std::to_string(normalCount) + " normals)");
                 if (idx.normal_index < -1)
                     fail(path, "triangle " + std::to_string(face + 1) + ": normal index " + std::to_string(idx.normal_index) + " is out of range");
-                const unsigned group = f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0;
-                tri[std::size_t(k)] = {idx.vertex_index, idx.normal_index >= 0 ? idx.normal_index : -1, idx.normal_index >= 0 ? -1 : long(group)};
+                positions[k] = idx.vertex_index;
             }
-            const glm::vec3 a = position(tri[0].position), b = position(tri[1].position), c = position(tri[2].position);
+            const glm::vec3 a = position(positions[0]), b = position(positions[1]), c = position(positions[2]);
             const glm::vec3 n = glm::cross(b - a, c - a);
-            if (!(glm::dot(n, n) > 0)) {
+            if (!(glm::dot(n, n) > 0) || !std::isfinite(glm::dot(n, n))) {
                 ++mesh->droppedTriangles;  // degenerate
                 continue;
             }
-            for (Corner& corner : tri)
-                if (corner.normalKey < 0 && corner.group > 0) smoothNormal[{corner.position, unsigned(corner.group)}] += n;
-            triangles.push_back(tri);
-            faceNormals.push_back(glm::normalize(n));
-            if (f < m.material_ids.size() && m.material_ids[f] >= 0) ++materialUse[m.material_ids[f]];
+            for (int k = 0; k < 3; ++k) {
+                cornerPosition.push_back(positions[k]);
+                cornerNormal.push_back(m.indices[3 * f + std::size_t(k)].normal_index);
+            }
+            groupOf.push_back(f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0);
+            areaNormal.push_back(n);
+            if (f < m.material_ids.size() && m.material_ids[f] >= 0 && std::size_t(m.material_ids[f]) < materials.size())
+                ++materialUse[std::size_t(m.material_ids[f])];
         }
     }
-    for (std::size_t t = 0; t < triangles.size(); ++t)
-        for (const Corner& corner : triangles[t]) {
-            // Face normals get a key of their own per triangle: flat shading
-            const long key2 = corner.normalKey >= 0 ? -1 : corner.group > 0 ? corner.group : -2 - long(t);
-            const auto key = std::make_tuple(corner.position, corner.normalKey, key2);
-            auto [it, added] = vertexOf.emplace(key, unsigned(mesh->positions.size()));
-            if (added) {
-                mesh->positions.push_back(position(corner.position));
-                glm::vec3 n = corner.normalKey >= 0 ? normal(int(corner.normalKey))
-                              : corner.group > 0 ? smoothNormal[{corner.position, unsigned(corner.group)}]
-                                                 : faceNormals[t];
-                const float length = glm::length(n);
-                mesh->normals.push_back(length > 0 ? n / length : faceNormals[t]);
-            }
-            mesh->indices.push_back(it->second);
+    const std::size_t triangles = groupOf.size();
+    if (triangles == 0) fail(path, "has no triangles");
+    shapes.clear();
+
+    // Which edges are smooth: in a file with smoothing groups, those between two faces of one group;
+    // in a file without, all of them when smoothing is on; and of those, the ones whose faces meet at
+    // no more than the smoothing angle
+    const bool fileGroups = std::any_of(groupOf.begin(), groupOf.end(), [](unsigned g) { return g > 0; });
+    const double limit = smoothing.on ? smoothing.angle : 180;
+    const float minCosine = limit >= 180 ? -2.0f : float(std::cos(limit * kPi / 180));
+    auto smoothFace = [&](std::size_t t) { return fileGroups ? groupOf[t] > 0 : smoothing.on; };
+    std::vector<glm::vec3> unitNormal(triangles);
+    for (std::size_t t = 0; t < triangles; ++t) unitNormal[t] = glm::normalize(areaNormal[t]);
+
+    // The corners around each position
+    std::vector<unsigned> first(vertexCount + 1, 0);
+    for (int p : cornerPosition) ++first[std::size_t(p) + 1];
+    for (std::size_t v = 0; v < vertexCount; ++v) first[v + 1] += first[v];
+    std::vector<unsigned> around(cornerPosition.size());
+    {
+        std::vector<unsigned> next(first.begin(), first.end() - 1);
+        for (std::size_t c = 0; c < cornerPosition.size(); ++c) around[next[std::size_t(cornerPosition[c])]++] = unsigned(c);
+    }
+
+    // A vertex per position and file normal; per fan of corners joined by smooth edges, with the
+    // area-weighted mean of their faces' normals; else per corner, with its face's normal (flat)
+    mesh->indices.resize(cornerPosition.size());
+    mesh->positions.reserve(cornerPosition.size());
+    mesh->normals.reserve(cornerPosition.size());
+    struct Neighbour {
+        int position;    ///< the other end of an edge from this vertex
+        bool outgoing;   ///< the edge leaves this vertex in its triangle's winding
+        bool joinable;   ///< the corner has no file normal and its face may be smoothed
+        unsigned slot;   ///< the corner, in this vertex's list
+        bool operator<(const Neighbour& o) const { return position != o.position ? position < o.position : outgoing < o.outgoing; }
+    };
+    std::vector<Neighbour> edges;
+    std::vector<unsigned> parent, vertexOfRoot;
+    std::vector<glm::vec3> sum;
+    std::vector<std::pair<int, unsigned>> withNormal;  // (file normal, slot)
+    constexpr unsigned kNone = ~0u;
+    auto addVertex = [&](int p, const glm::vec3& n) {
+        mesh->positions.push_back(position(p));
+        mesh->normals.push_back(n);
+        return unsigned(mesh->positions.size() - 1);
+    };
+    for (std::size_t v = 0; v < vertexCount; ++v) {
+        if ((v & 0xffff) == 0) report.at(kParsed + (1 - kParsed) * double(v) / double(vertexCount));
+        const unsigned* corners = around.data() + first[v];
+        const unsigned count = first[v + 1] - first[v];
+        if (count == 0) continue;
+        parent.resize(count);
+        std::iota(parent.begin(), parent.end(), 0u);
+        edges.clear();
+        withNormal.clear();
+        for (unsigned i = 0; i < count; ++i) {
+            const unsigned c = corners[i], t = c / 3, k = c % 3;
+            if (cornerNormal[c] >= 0) withNormal.push_back({cornerNormal[c], i});
+            const bool joinable = cornerNormal[c] < 0 && smoothFace(t);
+            edges.push_back({cornerPosition[3 * t + (k + 1) % 3], true, joinable, i});
+            edges.push_back({cornerPosition[3 * t + (k + 2) % 3], false, joinable, i});
         }
-    if (mesh->indices.empty()) fail(path, "has no triangles");
-    if (!materialUse.empty()) {
-        const auto most = std::max_element(materialUse.begin(), materialUse.end(), [](auto& x, auto& y) { return x.second < y.second; });
-        const tinyobj::material_t& mat = materials[std::size_t(most->first)];
+        // An edge joins two corners when exactly two faces share it, wound the same way round
+        std::sort(edges.begin(), edges.end());
+        for (std::size_t e = 0; e < edges.size();) {
+            std::size_t run = e + 1;
+            while (run < edges.size() && edges[run].position == edges[e].position) ++run;
+            if (run - e == 2 && !edges[e].outgoing && edges[e + 1].outgoing && edges[e].joinable && edges[e + 1].joinable) {
+                const unsigned i = edges[e].slot, j = edges[e + 1].slot, ti = corners[i] / 3, tj = corners[j] / 3;
+                if (groupOf[ti] == groupOf[tj] && glm::dot(unitNormal[ti], unitNormal[tj]) >= minCosine)
+                    parent[root(parent, i)] = root(parent, j);
+            }
+            e = run;
+        }
+        std::sort(withNormal.begin(), withNormal.end());
+        for (std::size_t w = 0; w < withNormal.size(); ++w) {
+            const unsigned vertex = w > 0 && withNormal[w].first == withNormal[w - 1].first
+                                        ? mesh->indices[corners[withNormal[w - 1].second]]
+                                        : addVertex(int(v), glm::normalize(normal(withNormal[w].first)));
+            mesh->indices[corners[withNormal[w].second]] = vertex;
+        }
+        sum.assign(count, glm::vec3(0));
+        vertexOfRoot.assign(count, kNone);
+        for (unsigned i = 0; i < count; ++i)
+            if (cornerNormal[corners[i]] < 0) sum[root(parent, i)] += areaNormal[corners[i] / 3];
+        for (unsigned i = 0; i < count; ++i) {
+            const unsigned c = corners[i];
+            if (cornerNormal[c] >= 0) continue;
+            const unsigned r = root(parent, i);
+            const float length = glm::length(sum[r]);
+            if (!(length > 0)) {
+                mesh->indices[c] = addVertex(int(v), unitNormal[c / 3]);  // the fan's normals cancel out
+                continue;
+            }
+            if (vertexOfRoot[r] == kNone) vertexOfRoot[r] = addVertex(int(v), sum[r] / length);
+            mesh->indices[c] = vertexOfRoot[r];
+        }
+    }
+    // A zero-length file normal: the face's
+    for (std::size_t c = 0; c < mesh->indices.size(); ++c) {
+        glm::vec3& n = mesh->normals[mesh->indices[c]];
+        if (!std::isfinite(n.x) || !std::isfinite(n.y) || !std::isfinite(n.z)) n = unitNormal[c / 3];
+    }
+
+    const auto most = std::max_element(materialUse.begin(), materialUse.end());
+    if (most != materialUse.end() && *most > 0) {
+        const tinyobj::material_t& mat = materials[std::size_t(most - materialUse.begin())];
         mesh->defaultColor = glm::dvec3(mat.diffuse[0], mat.diffuse[1], mat.diffuse[2]);
     }
+    report.finish();
     return mesh;
 }
 

@@ -7,16 +7,37 @@
 #include <keyray/scene/scene_desc.hpp>
 
 #include <array>
+#include <iosfwd>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace keyray::scene {
 
-/// Reads an OBJ file: triangles and polygons (fanned), normals where given, smooth normals per smoothing
-/// group where not, flat shading otherwise; the diffuse colour of its most used .mtl material as the
-/// default colour. Throws keyray::Error: MissingInput, or Data with "<file>: <what>".
-std::shared_ptr<const MeshData> loadObj(const std::string& path);
+/// When and where loadObj reports how far it is with a large file: "reading f.obj: 1.0 M triangles, 40 %".
+struct LoadProgress {
+    enum class When {
+        Never,
+        Auto,    ///< when `out` is a terminal, and only once the file has taken longer than `delay`
+        Always,  ///< from the start, whatever `out` is (tests, logs)
+    };
+    When when = When::Never;
+    std::ostream* out = nullptr;  ///< std::cerr when null
+    bool terminal = false;        ///< `out` is a terminal: one line rewritten in place; else a line per 10 %
+    double delay = 1.0;           ///< seconds, Auto only
+};
+
+/// Progress on stderr as the environment asks: KEYRAY_PROGRESS=0 never, =1 always (a line per 10 %),
+/// unset or anything else: on a terminal, for files that take more than a second.
+LoadProgress progressFromEnvironment();
+
+/// Reads an OBJ file: triangles and polygons (fanned); the file's normals where it gives them; elsewhere
+/// smooth normals as `smoothing` says (see shapes::Smoothing) and within the file's smoothing groups:
+/// in a file with `s` groups, faces that are `s off` stay flat and an edge between two groups stays
+/// sharp; `smoothing`'s angle sharpens edges within a group too. The diffuse colour of its most used
+/// .mtl material is the default colour. Throws keyray::Error: MissingInput, or Data with "<file>: <what>".
+std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::Smoothing& smoothing = {},
+                                        const LoadProgress& progress = {});
 
 /// One bicubic Bézier patch: 16 control points, row by row (index 4 i + j).
 using BezierPatch = std::array<glm::dvec3, 16>;

@@ -120,6 +120,18 @@ enum class ShapeParamType {
     Size3,   ///< [x, y, z] or one number for all; positive
     File,    ///< a path, resolved against the scene's folder
     Count,   ///< an integer in [min, max]
+    Smoothing,  ///< `true`, `false` or an angle in degrees in [0, 180] (a Smoothing)
+};
+
+/// How a mesh file's triangles are shaded where the file gives no normals. Off: flat, except within the
+/// file's own smoothing groups (OBJ `s 1`). On: normals are averaged, weighted by face area, across every
+/// shared edge whose two faces meet at no more than `angle` degrees (Blender's Auto Smooth); sharper
+/// edges stay sharp, and 180 smooths every edge. A file's normals always win.
+struct Smoothing {
+    bool on = false;
+    double angle = 180;  ///< degrees, in [0, 180]; meaningful when on
+    bool operator==(const Smoothing& o) const { return on == o.on && (!on || angle == o.angle); }
+    bool operator!=(const Smoothing& o) const { return !(*this == o); }
 };
 
 template <typename Owner, typename T>

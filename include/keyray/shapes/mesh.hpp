@@ -44,13 +44,16 @@ struct Mesh {
     static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl colour as the default).";
     static constexpr MeshSource kSource = MeshSource::Obj;
     std::string file;                   ///< resolved path (or a glTF mesh's name, for imported meshes)
-    std::shared_ptr<const MeshData> mesh;  ///< the triangles, loaded
+    Smoothing smooth;                   ///< shading where the file gives no normals
+    std::shared_ptr<const MeshData> mesh;  ///< the triangles, loaded (with `smooth` applied)
     static constexpr auto parameters() {
-        return std::make_tuple(ShapeParam<Mesh, std::string>{"file", ShapeParamType::File, &Mesh::file, "the .obj file", true});
+        return std::make_tuple(ShapeParam<Mesh, std::string>{"file", ShapeParamType::File, &Mesh::file, "the .obj file", true},
+                               ShapeParam<Mesh, Smoothing>{"smooth", ShapeParamType::Smoothing, &Mesh::smooth,
+                                                           "smooth normals where the file has none: true, false, or an auto-smooth angle in degrees"});
     }
     Prototype build() const { return filePrototype(mesh); }
     double halfHeight() const { return 0; }
-    bool operator==(const Mesh& o) const { return file == o.file && mesh == o.mesh; }
+    bool operator==(const Mesh& o) const { return file == o.file && smooth == o.smooth && mesh == o.mesh; }
 };
 
 struct BezierPatches {
