@@ -88,7 +88,7 @@ std::string turntableScene(const TurntableOptions& o) {
       << "  - name: model\n"
       << "    parent: platform\n"
       << "    shape: {type: " << (patches ? "bezier_patches" : "mesh") << ", file: \"" << o.model << "\""
-      << (patches ? ", tessellation: " + std::to_string(o.tessellation) : "") << "}\n"
+      << (patches ? ", tessellation: " + std::to_string(o.tessellation) : std::string(", smooth: 30")) << "}\n"
       << (mesh->defaultColor ? "" : "    material: model\n")
       << "    rotation: " << vec(rotation) << "\n"
       << "    position: " << vec(offset) << "\n"
