@@ -127,6 +127,14 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
+  # A generated 1 M triangle OBJ loads, with progress lines when KEYRAY_PROGRESS=1 and none otherwise
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME scene.large_obj
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/scene/large_obj_test.py $<TARGET_FILE:keyray>
+                     ${PROJECT_BINARY_DIR}/large_obj)
+    set_tests_properties(scene.large_obj PROPERTIES TIMEOUT 120)
+  endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
