@@ -9,11 +9,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -21,6 +23,7 @@
 #include <numeric>
 #include <sstream>
 #include <string_view>
+#include <thread>
 
 namespace keyray::scene {
 namespace {
@@ -168,7 +171,7 @@ public:
         if (printed_ && how_.terminal && !finished_) out_ << std::endl;  // an error follows on a line of its own
     }
 
-    void triangles(std::size_t n) { triangles_ = n; }
+    void triangles(std::size_t n) { triangles_ = n; }  ///< from the pre-scan's thread: nothing is shown before
 
     void at(double fraction) {
         if (how_.when == LoadProgress::When::Never || triangles_ == 0) return;
@@ -194,7 +197,7 @@ private:
     std::ostream& out_;
     std::string name_;
     Clock::time_point start_;
-    std::size_t triangles_ = 0;
+    std::atomic<std::size_t> triangles_{0};
     int percent_ = -1;
     bool printed_ = false, finished_ = false;
 };
@@ -223,8 +226,9 @@ private:
     std::size_t next_ = 0;
 };
 
-// How the load's time divides between its steps, for the progress (measured on a 1 M triangle sphere)
-constexpr double kScanned = 0.1, kParsed = 0.8;
+// How the load's time divides between parsing and building, for the progress (measured on a 1 M
+// triangle sphere)
+constexpr double kParsed = 0.75;
 
 /// Union-find over the few corners around one vertex
 unsigned root(std::vector<unsigned>& parent, unsigned i) {
@@ -247,21 +251,35 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     requireFile(path);
     std::string text = readWhole(path);
     Reporter report(progress, path);
-    report.triangles(checkObjNumbers(path, text));
-    report.at(kScanned);
 
+    // The pre-scan runs beside tinyobjloader's parse (the text is only read by both); its errors come
+    // first, as if it had run before
+    std::exception_ptr scanError;
+    std::thread scan([&] {
+        try {
+            report.triangles(checkObjNumbers(path, text));
+        } catch (...) {
+            scanError = std::current_exception();
+        }
+    });
     tinyobj::attrib_t attrib;
     std::vector<tinyobj::shape_t> shapes;
     std::vector<tinyobj::material_t> materials;
     std::string warn, err;
-    {
-        ProgressBuffer buffer(text, [&](double f) { report.at(kScanned + (kParsed - kScanned) * f); });
+    bool parsed = false;
+    try {
+        ProgressBuffer buffer(text, [&](double f) { report.at(kParsed * f); });
         std::istream in(&buffer);
         const std::string base = fs::path(path).parent_path().string();
         tinyobj::MaterialFileReader materialReader(base.empty() ? "" : base + "/");
-        if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true))
-            fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
+        parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true);
+    } catch (...) {
+        scan.join();
+        throw;
     }
+    scan.join();
+    if (scanError) std::rethrow_exception(scanError);
+    if (!parsed) fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
     std::string().swap(text);
 
     const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3;
