@@ -27,8 +27,9 @@ struct LoadProgress {
     double delay = 1.0;           ///< seconds, Auto only
 };
 
-/// Progress on stderr as the environment asks: KEYRAY_PROGRESS=0 never, =1 always (a line per 10 %),
-/// unset or anything else: on a terminal, for files that take more than a second.
+/// Progress on stderr as the environment asks: KEYRAY_PROGRESS=0 never, =1 always (rewritten in place on
+/// a terminal, else a line per 10 %), unset or anything else: on a terminal, for files that take more
+/// than a second.
 LoadProgress progressFromEnvironment();
 
 /// Reads an OBJ file: triangles and polygons (fanned); the file's normals where it gives them; elsewhere
