@@ -104,6 +104,9 @@ target_link_libraries(keyray PRIVATE keyray_cli)
 add_executable(keyray_reference tools/keyray_reference.cpp)
 set_target_properties(keyray_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(keyray_reference PRIVATE keyray_scene)
+add_executable(keyray_obj_load tools/keyray_obj_load.cpp)
+set_target_properties(keyray_obj_load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(keyray_obj_load PRIVATE keyray_scene)
 
 if(KEYRAY_BUILD_TESTS)
   enable_testing()
@@ -123,6 +126,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_loader_errors.cpp
     tests/scene/test_snapshot.cpp
     tests/scene/test_mesh_files.cpp
+    tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_reference.cpp
@@ -130,6 +134,14 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
+  # A generated 1 M triangle OBJ loads, with progress lines when KEYRAY_PROGRESS=1 and none otherwise
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME scene.large_obj
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/scene/large_obj_test.py $<TARGET_FILE:keyray>
+                     ${PROJECT_BINARY_DIR}/large_obj)
+    set_tests_properties(scene.large_obj PROPERTIES TIMEOUT 120)
+  endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
     tests/render/test_outputs.cpp)
