@@ -138,8 +138,9 @@ if(KEYRAY_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
-  add_executable(test_io tests/io/test_compare.cpp)
+  add_executable(test_io tests/io/test_compare.cpp tests/io/test_flip.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
+  target_compile_definitions(test_io PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp)

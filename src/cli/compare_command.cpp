@@ -148,7 +148,7 @@ Command addCompare(CLI::App& app) {
     command->add_option("reference", o->reference, "Reference image, folder, or pattern")->required();
     command->add_option("--fail", o->t.fail, "A pixel fails when a channel differs by more than this")->capture_default_str();
     command->add_option("--failpercent", o->t.failPercent, "Percentage of pixels allowed to fail")->capture_default_str();
-    command->add_option("--hardfail", o->t.hardFail, "Any one pixel differing by more than this fails the image");
+    command->add_option("--hardfail", o->t.hardFail, "Any one pixel differing by more than this fails the image")->capture_default_str();
     command->add_option("--failrelative", o->t.failRelative, "And by more than this fraction of the two values' mean");
     command->add_option("--warn", o->t.warn, "A pixel warns when a channel differs by more than this (default: --fail)");
     command->add_option("--warnpercent", o->t.warnPercent, "Percentage of pixels allowed to warn (default: --failpercent, or 0 with --warn)");
@@ -204,7 +204,7 @@ Command addCompare(CLI::App& app) {
                             << std::fixed << std::setprecision(1) << std::setw(8) << c.psnr << std::scientific << std::setprecision(3)
                             << std::setw(11) << c.maxError << "  " << std::left << std::setw(18) << (c.maxError > 0 ? at.str() : "-")
                             << std::right << std::setw(18) << over.str() << std::defaultfloat;
-                        if (o->metric == "flip") out << std::fixed << std::setprecision(4) << std::setw(10) << c.meanFlip << std::defaultfloat;
+                        if (o->metric == "flip") out << std::fixed << std::setprecision(6) << std::setw(10) << c.meanFlip << std::defaultfloat;
                         out << "  " << io::toString(c.verdict);
                     } else {
                         out << "  " << io::toString(c.verdict);

@@ -23,8 +23,11 @@ std::size_t countNonFinite(const OIIO::ImageBuf& image) {
     return count;
 }
 
+/// Whether the values are linear (float in the file), as opposed to display-encoded (8 or 16 bits).
+/// The file's format, not the buffer's: `keyray compare` reads every image as float, and a PNG read so
+/// is still sRGB-encoded (encoding it again made mean FLIP 64-93 % of the reference tool's).
 bool isLinear(const OIIO::ImageBuf& image) {
-    const OIIO::TypeDesc format = image.spec().format;
+    const OIIO::TypeDesc format = image.nativespec().format;
     return format == OIIO::TypeDesc::HALF || format == OIIO::TypeDesc::FLOAT || format == OIIO::TypeDesc::DOUBLE;
 }
 

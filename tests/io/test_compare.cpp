@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <sys/wait.h>
 
 namespace keyray::io {
@@ -80,6 +81,7 @@ TEST(Compare, OneBadPixelAboveHardfailFails) {
     const OIIO::ImageBuf bad = withPixel(gradient(), 10, 5, 0.5f);
     Thresholds t;
     t.failPercent = 1;  // one pixel of 2048 is within 1 %...
+    t.hardFail = std::numeric_limits<double>::infinity();
     EXPECT_EQ(compareImages(bad, gradient(), t).verdict, Verdict::Pass);
     t.hardFail = 0.012;  // ...but not over the hard limit
     const ComparisonResult r = compareImages(bad, gradient(), t);
@@ -92,6 +94,25 @@ TEST(Compare, OneBadPixelAboveHardfailFails) {
     if (code >= 0) {
         EXPECT_EQ(code, kIdiffFail);
     }
+}
+
+TEST(Compare, OnePixelOffByHalfFailsByDefault) {
+    // One pixel of 8192 is under the default 0.02 % (1.6 pixels): without a hard limit a small object
+    // that vanishes would pass. The default hard limit, OpenImageIO's test suite's 0.012, fails it
+    const OIIO::ImageBuf bad = withPixel(gradient(128, 64), 60, 30, 0.5f);
+    const ComparisonResult r = compareImages(bad, gradient(128, 64), {});
+    EXPECT_EQ(r.failing, 1u);
+    EXPECT_LT(r.failingPercent(), Thresholds{}.failPercent);
+    EXPECT_EQ(Thresholds{}.hardFail, 0.012);
+    EXPECT_EQ(r.verdict, Verdict::Fail);
+
+    // The command's defaults are the same
+    TempFolder dir("cmp-default-hard");
+    writeImageAtomically(gradient(128, 64), dir.file("a.png"), OIIO::TypeDesc::UINT8);
+    writeImageAtomically(withPixel(gradient(128, 64), 60, 30, 0.5f), dir.file("b.png"), OIIO::TypeDesc::UINT8);
+    const auto run = runCli({"compare", dir.file("b.png"), dir.file("a.png")});
+    EXPECT_EQ(run.code, cli::kExitFailure) << run.out;
+    EXPECT_NE(run.out.find("hardfail 0.012"), std::string::npos) << run.out;
 }
 
 TEST(Compare, NanPixelAlwaysFailsWhereIdiffPasses) {
@@ -150,6 +171,7 @@ TEST(Compare, FailPercentIsAPercentageOfPixels) {
     bad = withPixel(bad, 1, 1, 0.1f);
     Thresholds t;
     t.failPercent = 0.05;
+    t.hardFail = std::numeric_limits<double>::infinity();  // the percentage alone
     EXPECT_EQ(compareImages(bad, gradient(), t).verdict, Verdict::Pass);
     bad = withPixel(bad, 2, 1, 0.1f);
     EXPECT_EQ(compareImages(bad, gradient(), t).verdict, Verdict::Fail);

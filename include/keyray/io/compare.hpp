@@ -15,7 +15,9 @@ namespace keyray::io {
 struct Thresholds {
     double fail = 0.004;          ///< a pixel fails when a channel differs by more than this
     double failPercent = 0.02;    ///< percentage of pixels allowed to fail
-    double hardFail = std::numeric_limits<double>::infinity();  ///< any one pixel over this fails the image
+    /// Any one pixel over this fails the image, however few pixels fail: OpenImageIO's own test suite's
+    /// hard limit, so that a small object that vanishes (a few pixels far off) fails a regression test.
+    double hardFail = 0.012;
     double failRelative = 0;      ///< and the difference exceeds this fraction of the mean of |a| and |b|
     double warn = -1;             ///< < 0: the same as fail
     double warnPercent = -1;      ///< < 0: the same as failPercent (when warn is unset) or 0
@@ -41,14 +43,16 @@ struct ComparisonResult {
 };
 
 /// Compares \p test against \p reference. With \p flip, also computes mean FLIP (LDR-FLIP on the
-/// display-encoded images; linear images are encoded with the sRGB curve first) and fails on flipFail.
+/// display-encoded images; images whose file holds floats are encoded with the sRGB curve first, 8- and
+/// 16-bit ones are taken as sRGB-encoded already) and fails on flipFail.
 ComparisonResult compareImages(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference, const Thresholds& thresholds,
                                bool flip = false);
 
 /// |test - reference| scaled so that the largest difference is white: small errors become visible.
 OIIO::ImageBuf differenceImage(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference);
 
-/// An 8-bit-ready display version of any image: RGB, linear (EXR, float) images sRGB-encoded, clipped.
+/// An 8-bit-ready display version of any image: RGB, linear images (float in the file: EXR, HDR, float
+/// TIFF) sRGB-encoded, clipped.
 OIIO::ImageBuf displayVersion(const OIIO::ImageBuf& image);
 
 }  // namespace keyray::io
