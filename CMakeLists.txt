@@ -161,8 +161,9 @@ if(KEYRAY_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/every_frame.sh $<TARGET_FILE:keyray> ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_BINARY_DIR}/every-frame)
   set_tests_properties(render.every_frame PROPERTIES TIMEOUT 120)
 
-  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp)
+  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp tests/io/test_flip.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
+  target_compile_definitions(test_io PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)
 
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp
