@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace keyray::cli {
 namespace {
@@ -132,9 +133,15 @@ TEST(SceneCommands, PlotWritesAPng) {
     ASSERT_TRUE(image.read()) << image.geterror();
     EXPECT_EQ(image.spec().width, 960);
     EXPECT_EQ(image.spec().height, 540);
-    // The y curve (green) is drawn: some pixel is clearly green
+    // The y curve (green) is drawn: some pixel is clearly green. The PNG is 8-bit: get_pixels converts
+    // it to float (an Iterator<float> would read the uint8 buffer as if it held floats)
+    const int channels = image.spec().nchannels;
+    ASSERT_GE(channels, 3);
+    std::vector<float> pixels(image.spec().image_pixels() * channels);
+    ASSERT_TRUE(image.get_pixels(image.roi(), OIIO::TypeDesc::FLOAT, pixels.data())) << image.geterror();
     bool green = false;
-    for (OIIO::ImageBuf::ConstIterator<float> p(image); !p.done() && !green; ++p) green = p[1] > 0.5f && p[0] < 0.3f && p[2] < 0.3f;
+    for (std::size_t i = 0; i < pixels.size() && !green; i += channels)
+        green = pixels[i + 1] > 0.5f && pixels[i] < 0.3f && pixels[i + 2] < 0.3f;
     EXPECT_TRUE(green);
     // No temporary file is left beside it
     int files = 0;
