@@ -13,6 +13,8 @@ option(KEYRAY_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(KEYRAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -DKEYRAY_SANITIZE=address,undefined (or thread): on every target below
+include(cmake/Sanitizers.cmake)
 
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -1,12 +1,17 @@
 # keyray: the two commands of the README's Quick start, and a few helpers.
-#   make demo   installs what is missing, builds, renders the default scene into output/
-#   make test   installs what is missing, builds, runs the whole test suite
+#   make demo            installs what is missing, builds, renders the default scene into output/
+#   make test            installs what is missing, builds, runs the whole test suite
+#   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+SANITIZE_BUILD ?= build-sanitize
+# -O1 keeps the golden renders quick under the sanitizers; no -DNDEBUG, so assert() runs
+SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
-.PHONY: all deps build binary demo test bench clean
+.PHONY: all deps build binary demo test test-sanitize bench clean
 
 all: build
 
@@ -29,9 +34,17 @@ demo: binary
 test: build
 	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
 
+$(SANITIZE_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(SANITIZE_BUILD) $(SANITIZE_FLAGS)
+
+# The sanitizer runtimes' options come from the build folder (cmake/Sanitizers.cmake)
+test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
 bench: build
 	$(BUILD)/bench_spline --benchmark_filter='/10000$$'
 	scripts/bench-renderer.sh
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)
