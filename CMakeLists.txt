@@ -15,6 +15,12 @@ option(KEYRAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # -DKEYRAY_SANITIZE=address,undefined (or thread): on every target below
 include(cmake/Sanitizers.cmake)
+# KEYRAY_DCHECK (include/keyray/core/check.hpp): on in Debug and sanitizer builds, compiled out otherwise
+if(KEYRAY_SANITIZERS)
+  add_compile_definitions(KEYRAY_DEBUG_CHECKS)
+else()
+  add_compile_definitions($<$<CONFIG:Debug>:KEYRAY_DEBUG_CHECKS>)
+endif()
 
 find_package(glm CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -80,6 +86,12 @@ if(KEYRAY_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
   include(GoogleTest)
+  # KEYRAY_DCHECK, both on and off, whatever the build type
+  add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp)
+  target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(test_core PRIVATE GTest::gtest_main)
+  gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
+
   add_executable(test_anim
     tests/anim/test_channel.cpp
     tests/anim/test_channel_properties.cpp

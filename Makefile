@@ -7,7 +7,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 SANITIZE_BUILD ?= build-sanitize
-# -O1 keeps the golden renders quick under the sanitizers; no -DNDEBUG, so assert() runs
+# -O1 keeps the golden renders quick under the sanitizers; no -DNDEBUG, so assert() runs (and KEYRAY_DCHECK, on in every sanitizer build)
 SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 

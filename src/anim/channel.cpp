@@ -1,8 +1,10 @@
 #include <keyray/anim/basis.hpp>
 #include <keyray/anim/channel.hpp>
+#include <keyray/core/check.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 namespace keyray::anim {
@@ -253,6 +255,12 @@ void Channel<T>::build() {
         for (std::size_t b = 1; b <= buckets; ++b) bucketStart_[b] += bucketStart_[b - 1];
     }
 
+    // What findSegment relies on: one cubic per segment, starts strictly increasing (every segment has
+    // a positive length), and the time index counting every segment once
+    KEYRAY_DCHECK(cubics_.size() == starts_.size());
+    KEYRAY_DCHECK(std::adjacent_find(starts_.begin(), starts_.end(), std::greater_equal<>()) == starts_.end());
+    KEYRAY_DCHECK(starts_.empty() || bucketStart_.back() == starts_.size());
+
     // End values and slopes, used by hold and linear extrapolation
     start_ = {keys_.front().value, T{}};
     end_ = {keys_.back().value, T{}};
@@ -284,12 +292,16 @@ std::size_t Channel<T>::findSegment(double t) const {
         base = base[half] <= t ? base + half : base;
         n -= half;
     }
-    return std::size_t(base - starts_.data());
+    const std::size_t segment = std::size_t(base - starts_.data());
+    // The bucket's candidates held t's segment: the last one starting at or before t
+    KEYRAY_DCHECK(starts_[segment] <= t);
+    KEYRAY_DCHECK(segment + 1 == starts_.size() || starts_[segment + 1] > t);
+    return segment;
 }
 
 template <typename T>
 Sample<T> Channel<T>::sampleInside(double t) const {
-    // t in [first, last]
+    KEYRAY_DCHECK(t >= firstTime() && t <= lastTime());
     if (t >= lastTime()) return end_;
     const std::size_t segment = findSegment(t);
     const Cubic& c = cubics_[segment];
@@ -317,6 +329,8 @@ T Channel<T>::value(double t) const {
 
 template <typename T>
 Sample<T> Channel<T>::sample(double t) const {
+    // Frame times are finite; a NaN would fall through every comparison below into the segment search
+    KEYRAY_DCHECK_MSG(std::isfinite(t), "channel sampled at a non-finite time");
     if (starts_.empty()) {  // every key at one time: a constant, or a single jump
         if (t < firstTime()) return {keys_.front().value, T{}};
         return {keys_.back().value, T{}};

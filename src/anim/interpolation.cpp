@@ -1,4 +1,5 @@
 #include <keyray/anim/interpolation.hpp>
+#include <keyray/core/check.hpp>
 
 #include <array>
 #include <cmath>
@@ -68,6 +69,7 @@ const std::vector<Extrapolation>& allExtrapolations() {
 }
 
 MappedTime mapPeriodic(double t, double first, double last, Extrapolation mode) {
+    KEYRAY_DCHECK(std::isfinite(t) && last > first);
     const double period = last - first;
     const double cycles = std::floor((t - first) / period);
     double offset = (t - first) - cycles * period;  // in [0, period)
@@ -81,6 +83,7 @@ MappedTime mapPeriodic(double t, double first, double last, Extrapolation mode) 
     } else {
         mapped.time = first + offset;
     }
+    KEYRAY_DCHECK(mapped.time >= first && mapped.time <= last);
     return mapped;
 }
 

@@ -1,5 +1,6 @@
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
+#include <keyray/core/check.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -62,6 +63,10 @@ QuatSample QuatChannel::sampleInside(double t) const {
     const QuatKey& k0 = *(after - 1);
     const QuatKey& k1 = *after;
     const double h = k1.time - k0.time;
+    // k0.time <= t < k1.time: a jump (two keys at one time) is never a segment
+    KEYRAY_DCHECK(h > 0);
+    // Normalised and put in one hemisphere when the channel was built
+    KEYRAY_DCHECK(std::fabs(glm::length(k0.value) - 1.0) < 1e-9 && glm::dot(k0.value, k1.value) >= 0);
     double u = (t - k0.time) / h;
     double du = 1.0 / h;  // du/dt
     switch (k0.interpolation.value_or(options_.interpolation)) {
@@ -89,6 +94,7 @@ QuatSample QuatChannel::sampleInside(double t) const {
 }
 
 QuatSample QuatChannel::sample(double t) const {
+    KEYRAY_DCHECK_MSG(std::isfinite(t), "orientation channel sampled at a non-finite time");
     const double first = keys_.front().time, last = keys_.back().time;
     const bool outside = t < first || t > last;
     if (!outside || last <= first) return sampleInside(t);
