@@ -3,6 +3,7 @@
 
 #include "../cli/cli_runner.hpp"
 
+#include <keyray/core/color.hpp>
 #include <keyray/io/compare.hpp>
 #include <keyray/io/flip.hpp>
 #include <keyray/io/image_file.hpp>
@@ -173,6 +174,25 @@ TEST(Flip, ZeroForIdenticalImagesAndGrowsWithTheDifference) {
     EXPECT_GT(meanFlip(black, white), 0.9);
     // Symmetric in its two images, as the paper's colour and feature terms are
     EXPECT_NEAR(meanFlip(b, a), meanFlip(a, b), 1e-6);
+}
+
+TEST(DisplayVersion, EncodesLinearFilesOnlyNotPngsReadAsFloat) {
+    // keyray compare reads every file with conversion to float: an 8-bit PNG then has float pixels
+    // too, but its values are sRGB-encoded already and must not be encoded a second time
+    TempFolder dir("display");
+    writeImageAtomically(gradient(), dir.file("g.png"), OIIO::TypeDesc::UINT8);
+    writeImageAtomically(gradient(), dir.file("g.exr"), OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf png(dir.file("g.png")), exr(dir.file("g.exr"));
+    ASSERT_TRUE(png.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << png.geterror();
+    ASSERT_TRUE(exr.read(0, 0, true, OIIO::TypeDesc::FLOAT)) << exr.geterror();
+    float stored[3], shown[3];
+    const OIIO::ImageBuf pngShown = displayVersion(png), exrShown = displayVersion(exr);
+    png.getpixel(40, 20, stored);
+    pngShown.getpixel(40, 20, shown);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(shown[c], stored[c]) << c;
+    exr.getpixel(40, 20, stored);
+    exrShown.getpixel(40, 20, shown);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(shown[c], linearToSrgb(stored[c]), 1e-6) << c;
 }
 
 TEST(CompareCommand, SequencesWithAMissingFrameAndExitCodes) {
