@@ -1,3 +1,4 @@
+#include <keyray/core/check.hpp>
 #include <keyray/core/color.hpp>
 #include <keyray/io/compare.hpp>
 #include <keyray/io/flip.hpp>
@@ -12,7 +13,15 @@ namespace {
 
 namespace IBA = OIIO::ImageBufAlgo;
 
+/// The iterators here read pixels as float (ConstIterator<float> takes the buffer to hold floats):
+/// images reach this file read with conversion to float or built in memory as float
+void checkFloatPixels(const OIIO::ImageBuf& image) {
+    KEYRAY_DCHECK_MSG(image.spec().format == OIIO::TypeDesc::FLOAT,
+                      std::string("pixels are ") + image.spec().format.c_str() + ", not float");
+}
+
 std::size_t countNonFinite(const OIIO::ImageBuf& image) {
+    checkFloatPixels(image);
     std::size_t count = 0;
     const int channels = image.nchannels();
     for (OIIO::ImageBuf::ConstIterator<float> p(image); !p.done(); ++p) {
@@ -89,6 +98,8 @@ ComparisonResult compareImages(const OIIO::ImageBuf& test, const OIIO::ImageBuf&
 }
 
 OIIO::ImageBuf differenceImage(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference) {
+    checkFloatPixels(test);
+    checkFloatPixels(reference);
     OIIO::ImageBuf difference = IBA::absdiff(test, reference);
     const int channels = std::min(3, difference.nchannels());
     OIIO::ImageBuf rgb = IBA::channels(difference, channels == 1 ? 3 : channels, channels == 1 ? std::vector<int>{0, 0, 0} : std::vector<int>{});
@@ -103,6 +114,7 @@ OIIO::ImageBuf differenceImage(const OIIO::ImageBuf& test, const OIIO::ImageBuf&
 }
 
 OIIO::ImageBuf displayVersion(const OIIO::ImageBuf& image) {
+    checkFloatPixels(image);
     const int n = image.nchannels();
     OIIO::ImageBuf rgb = IBA::channels(image, 3, n >= 3 ? std::vector<int>{0, 1, 2} : std::vector<int>{0, 0, 0});
     const bool linear = isLinear(image);

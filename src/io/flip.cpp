@@ -5,6 +5,7 @@
 
 #include <keyray/io/flip.hpp>
 
+#include <keyray/core/check.hpp>
 #include <keyray/core/color.hpp>
 
 #include <algorithm>
@@ -128,6 +129,8 @@ Plane detectionFilter(double ppd, bool points) {
 
 Plane toYcxcz(const OIIO::ImageBuf& image) {
     const OIIO::ImageSpec& spec = image.spec();
+    // getpixel fills only as many values as the image has channels
+    KEYRAY_DCHECK_MSG(spec.nchannels >= 3, "FLIP needs RGB images (io::displayVersion makes them)");
     Plane p{spec.width, spec.height, std::vector<Vec3>(std::size_t(spec.width) * std::size_t(spec.height))};
     float v[3];
     for (int y = 0; y < spec.height; ++y)
@@ -164,6 +167,8 @@ Plane features(const Plane& ycxcz) {
 }  // namespace
 
 OIIO::ImageBuf flipMap(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference, double ppd) {
+    // compareImages fails a size mismatch before it gets here; the planes below are indexed alike
+    KEYRAY_DCHECK(test.spec().width == reference.spec().width && test.spec().height == reference.spec().height);
     const Plane testYcc = toYcxcz(test), refYcc = toYcxcz(reference);
     const Plane filter = spatialFilter(ppd);
     const Plane testLab = preprocess(testYcc, filter), refLab = preprocess(refYcc, filter);
