@@ -2,6 +2,7 @@
 #   make demo            installs what is missing, builds, renders the default scene into output/
 #   make test            installs what is missing, builds, runs the whole test suite
 #   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
+#   make lint            clang-tidy (the checks in .clang-tidy) over src/, with build/'s compile commands
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -11,7 +12,7 @@ SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
-.PHONY: all deps build binary demo test test-sanitize bench clean
+.PHONY: all deps build binary demo test test-sanitize lint bench clean
 
 all: build
 
@@ -41,6 +42,11 @@ $(SANITIZE_BUILD)/CMakeCache.txt:
 test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
+# compile_commands.json is written when build/ is configured: nothing needs compiling first
+lint: $(BUILD)/CMakeCache.txt
+	@scripts/install-deps.sh lint
+	JOBS=$(JOBS) scripts/lint.sh $(BUILD)
 
 bench: build
 	$(BUILD)/bench_spline --benchmark_filter='/10000$$'

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages keyray needs to build, test and render, when any is missing.
 # Does nothing (and needs no network or root) when everything is present.
+# Usage: scripts/install-deps.sh [lint]     (lint: also clang-tidy, for make lint)
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core ffmpeg
 )
+# The sanitizer build needs nothing more: GCC's libasan and libubsan come with g++
+if [ "${1:-}" = lint ]; then packages+=(clang-tidy); fi
 
 missing=()
 for p in "${packages[@]}"; do
