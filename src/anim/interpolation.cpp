@@ -47,6 +47,7 @@ std::optional<Enum> parse(const std::array<std::pair<Enum, std::string_view>, N>
 template <typename Enum, std::size_t N>
 std::vector<Enum> valuesOf(const std::array<std::pair<Enum, std::string_view>, N>& table) {
     std::vector<Enum> values;
+    values.reserve(N);
     for (const auto& entry : table) values.push_back(entry.first);
     return values;
 }

@@ -108,6 +108,7 @@ void writeReport(const std::string& path, std::vector<Row>& rows, const CompareO
     const fs::path scratch = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
     io::createParentFolder(path);
     std::vector<Row*> order;
+    order.reserve(rows.size());
     for (Row& r : rows) order.push_back(&r);
     std::stable_sort(order.begin(), order.end(), [](const Row* a, const Row* b) { return int(a->result.verdict) > int(b->result.verdict); });
     std::ostringstream html;

@@ -35,8 +35,7 @@ std::size_t countNonFinite(const OIIO::ImageBuf& image) {
 /// Whether the image's values are linear: judged by the file's pixel type (nativespec), since an
 /// 8-bit PNG read with conversion to float has spec().format FLOAT too
 bool isLinear(const OIIO::ImageBuf& image) {
-    const OIIO::TypeDesc format = image.nativespec().format;
-    return format == OIIO::TypeDesc::HALF || format == OIIO::TypeDesc::FLOAT || format == OIIO::TypeDesc::DOUBLE;
+    return image.nativespec().format.is_floating_point();  // half, float or double
 }
 
 }  // namespace

@@ -28,6 +28,11 @@ namespace keyray::detail {
     checkFailed(file, line, expression, message.c_str());
 }
 
+/// Declared only: names the message's type inside sizeof, so that a compiled-out message is still
+/// type-checked (a C string or std::string).
+char checkMessageType(const char* message);
+char checkMessageType(const std::string& message);
+
 }  // namespace keyray::detail
 
 #ifdef KEYRAY_DEBUG_CHECKS
@@ -42,6 +47,7 @@ namespace keyray::detail {
 #else
 
 #define KEYRAY_DCHECK(cond) static_cast<void>(sizeof(static_cast<bool>(cond)))
-#define KEYRAY_DCHECK_MSG(cond, msg) static_cast<void>(sizeof(static_cast<bool>(cond)) + sizeof(msg))
+#define KEYRAY_DCHECK_MSG(cond, msg) \
+    static_cast<void>(sizeof(static_cast<bool>(cond)) + sizeof(::keyray::detail::checkMessageType(msg)))
 
 #endif
