@@ -1,4 +1,5 @@
 #include <keyray/anim/interpolation.hpp>
+#include <keyray/core/check.hpp>
 
 #include <array>
 #include <cmath>
@@ -61,6 +62,7 @@ std::optional<Enum> parse(const NameTable<Enum>& table, std::string_view text) {
 template <typename Enum>
 std::vector<Enum> valuesOf(const NameTable<Enum>& table) {
     std::vector<Enum> values;
+    values.reserve(table.size());
     for (const auto& entry : table) values.push_back(entry.first);
     return values;
 }
@@ -83,6 +85,7 @@ const std::vector<Extrapolation>& allExtrapolations() {
 }
 
 MappedTime mapPeriodic(double t, double first, double last, Extrapolation mode) {
+    KEYRAY_DCHECK(std::isfinite(t) && last > first);
     const double period = last - first;
     const double cycles = std::floor((t - first) / period);
     double offset = (t - first) - cycles * period;  // in [0, period)
@@ -96,6 +99,7 @@ MappedTime mapPeriodic(double t, double first, double last, Extrapolation mode) 
     } else {
         mapped.time = first + offset;
     }
+    KEYRAY_DCHECK(mapped.time >= first && mapped.time <= last);
     return mapped;
 }
 

@@ -16,6 +16,7 @@
 
 #include <keyray/io/flip.hpp>
 
+#include <keyray/core/check.hpp>
 #include <keyray/core/color.hpp>
 
 #include <algorithm>
@@ -132,6 +133,8 @@ std::vector<Vec3> featureKernels(float ppd) {
 
 Plane<Vec3> toYcxcz(const OIIO::ImageBuf& image) {
     const OIIO::ImageSpec& spec = image.spec();
+    // getpixel fills only as many values as the image has channels
+    KEYRAY_DCHECK_MSG(spec.nchannels >= 3, "FLIP needs RGB images (io::displayVersion makes them)");
     Plane<Vec3> p(spec.width, spec.height);
     float v[3];
     for (int y = 0; y < spec.height; ++y)
@@ -211,6 +214,8 @@ Plane<std::array<float, 2>> featureStrengths(const Plane<Vec3>& ycxcz, const std
 }  // namespace
 
 OIIO::ImageBuf flipMap(const OIIO::ImageBuf& test, const OIIO::ImageBuf& reference, double ppd) {
+    // compareImages fails a size mismatch before it gets here; the planes below are indexed alike
+    KEYRAY_DCHECK(test.spec().width == reference.spec().width && test.spec().height == reference.spec().height);
     const float p = float(ppd);
     const Plane<Vec3> testYcc = toYcxcz(test), refYcc = toYcxcz(reference);
     const std::vector<Vec4> spatial = spatialKernels(p);

@@ -1,6 +1,8 @@
 #include <keyray/render/bsdf.hpp>
 #include <keyray/render/integrator.hpp>
 
+#include <keyray/core/check.hpp>
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
@@ -91,6 +93,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
                 const bool visible = ls.instance >= 0 ? scene_.reaches(shadowOrigin, ls.wi, ls.distance, unsigned(ls.instance), ls.primitive)
                                                       : !scene_.occluded(shadowOrigin, ls.wi, std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f));
                 if (visible) {
+                    KEYRAY_DCHECK_MSG(std::fabs(glm::length(ls.wi) - 1) < 1e-3f, "light sample direction not normalised");
                     const float weight = ls.delta ? 1 : powerHeuristic(ls.pdf, bsdf.pdf(woLocal, wiLocal));
                     result += throughput * f * ls.radiance * (weight / ls.pdf);
                 }
@@ -102,11 +105,14 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         const glm::vec2 uBsdf = rng.uniform2();
         const float uLobe = rng.uniform();
         if (!bsdf.sample(woLocal, uBsdf, uLobe, bs)) break;
+        KEYRAY_DCHECK_MSG(bs.specular || bs.pdf > 0, "a non-specular BSDF sample with no density");
+        KEYRAY_DCHECK_MSG(finite(bs.weight), "a BSDF sample weight that is not finite");
         const glm::vec3 wi = frame.toWorld(bs.wi);
         // A reflection must leave on the lit side of the true surface, a refraction through it
         const bool transmitted = bs.wi.z * woLocal.z < 0;
         if (!transmitted && glm::dot(wi, ng) * glm::dot(wo, ng) <= 0) break;
         throughput *= bs.weight;
+        KEYRAY_DCHECK_MSG(finite(throughput), "path throughput is not finite");
         specularBounce = bs.specular;
         bsdfPdf = bs.pdf;
         previousPoint = hit.position;
