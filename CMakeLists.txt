@@ -169,6 +169,12 @@ if(KEYRAY_BUILD_TESTS)
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
 
+  # Blender Cycles light units against keyray's (docs/rendering.md, "Light units for Blender users"):
+  # a lit plane rendered by both; skipped (77) without blender on PATH
+  add_test(NAME render.blender_units
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/blender_units.sh $<TARGET_FILE:keyray> ${PROJECT_BINARY_DIR}/blender-units)
+  set_tests_properties(render.blender_units PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
   # Every frame of every example scene: rendered tiny, each read back and refused when black, one
   # colour or NaN
   add_test(NAME render.every_frame

@@ -2,13 +2,16 @@
 # pt_budget.cpp, in keyray's Y-up frame: Blender (x, y, z) is keyray (x, z, -y), a rotation, so the
 # images are not mirrored. 15 spheres (radius 0.5) on a 5 x 3 grid, a 100 x 100 ground 0.5 below
 # their centres, one point light, the grid turning once about the vertical axis.
-# Blender's 2000 W point light is a radiant intensity of 2000 / (4 pi^2) = 50.7 W/sr; pt_budget uses 50.
+# Blender's 2000 W point light (at Blender (3, -3, 5)) is a radiant intensity of 2000 / (4 pi) = 159.2 W/sr
+# (docs/rendering.md, "Light units for Blender users", checked by the test render.blender_units). Cycles'
+# light has its default 0.25 m radius (soft shadow edges); keyray's point light is a point (hard ones).
+# pt_budget uses 50, as this scene did before the conversion was corrected.
 keyray: 1
 render: {resolution: [640, 360], frames: [1, 4], fps: 24, spp: 16, max_bounces: 2, seed: 0, loop: true,
          output: ../../output/bench/spheres_####.png}
 camera: {position: [0, 1.5, 6], look_at: [0, 0.442038, 0], fov: 22.8966}   # 39.6 degrees horizontal
 lights:
-  - {name: key, type: point, position: [3, 5, 3], intensity: 50}
+  - {name: key, type: point, position: [3, 5, 3], intensity: 159.2}
 objects:
   - name: root                     # an empty: the turntable's pivot
     rotation: {interpolation: linear, keys: [[1, [0, 0, 0]], [5, [0, 360, 0]]]}
