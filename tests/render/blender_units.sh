@@ -8,12 +8,12 @@
 # Usage: blender_units.sh KEYRAY OUTDIR
 set -euo pipefail
 keyray=$1 out=$2
-here=$(cd "$(dirname "$0")" && pwd)
 if ! command -v blender >/dev/null 2>&1; then
   echo "SKIP: blender is not on PATH (Debian: apt-get install blender); the Cycles comparison needs it"
   exit 77
 fi
 command -v oiiotool >/dev/null || { echo "FAIL: oiiotool (OpenImageIO tools) is not on PATH"; exit 1; }
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$out"
 mkdir -p "$out"
 size=32 spp=32
@@ -61,7 +61,7 @@ YAML
     failed=$((failed + 1))
   fi
   awk -v n=$kind -v k="$k" -v c="$c" -v s=$status \
-    'BEGIN { printf "%-5s keyray %.4f  cycles %.4f  (%+.2f %%)  %s\n", n, k, c, c > 0 ? 100 * (k - c) / c : 0, s }'
+    'BEGIN { printf "%-5s keyray %.4f  cycles %.4f  (%+.2f %%)  %s\n", n, k, c, (c > 0 ? 100 * (k - c) / c : 0), s }'
 done
 [ $failed = 0 ] || { echo "FAIL: $failed of 4 light kinds differ by 3 % or more (see docs/rendering.md)"; exit 1; }
 echo "all 4 light kinds agree with Cycles within 3 %"
