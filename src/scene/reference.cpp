@@ -3,6 +3,7 @@
 #include <keyray/environments/registry.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
+#include <keyray/shapes/registry.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -88,6 +89,56 @@ std::string familyReference(std::string_view heading) {
            "\n| kind | parameter | type | default | range | meaning |\n|---|---|---|---|---|---|\n" + rows;
 }
 
+std::string_view shapeTypeName(shapes::ShapeParamType type) {
+    switch (type) {
+        case shapes::ShapeParamType::Length: return "number > 0";
+        case shapes::ShapeParamType::Size2: return "number or `[x, z]`, > 0";
+        case shapes::ShapeParamType::Size3: return "number or `[x, y, z]`, > 0";
+        case shapes::ShapeParamType::File: return "path";
+        case shapes::ShapeParamType::Count: return "integer";
+        case shapes::ShapeParamType::Smoothing: return "`true`, `false` or degrees";
+    }
+    return "value";
+}
+
+std::string shapeDefault(double v) { return "`" + compactNumber(v) + "`"; }
+std::string shapeDefault(long v) { return "`" + std::to_string(v) + "`"; }
+std::string shapeDefault(const glm::dvec3& v) { return "`" + compact(v) + "`"; }
+std::string shapeDefault(const std::string& v) { return v.empty() ? "" : "`" + v + "`"; }
+std::string shapeDefault(const shapes::Smoothing& v) { return v.on ? "`" + compactNumber(v.angle) + "`" : "`false`"; }
+
+template <typename P, typename T>
+std::string shapeDefaultOf(const P& param, const T& value) {
+    if constexpr (std::is_same_v<T, glm::dvec3>)
+        if (param.type == shapes::ShapeParamType::Size2) return "`[" + compactNumber(value.x) + ", " + compactNumber(value.z) + "]`";
+    return shapeDefault(value);
+}
+
+/// The shape kinds: their fixed numbers, from each kind's own list (shapes are not animated).
+std::string shapeReference() {
+    std::string kinds, rows;
+    forEachAlternative<shapes::ShapeKinds>([&](auto tag) {
+        using K = typename decltype(tag)::type;
+        if (K::kName.empty()) return;  // the empty: no shape
+        const std::string kind = "`" + std::string(K::kName) + "`";
+        kinds += "- " + kind + ": " + cell(K::kDoc) + "\n";
+        const K defaults{};
+        std::apply(
+            [&](const auto&... param) {
+                ((rows += "| " + kind + " | `" + std::string(param.name) + "` | " + std::string(shapeTypeName(param.type)) + " | " +
+                          (param.required ? std::string("required") : shapeDefaultOf(param, defaults.*param.member)) + " | " +
+                          (param.type == shapes::ShapeParamType::Count
+                               ? "`[" + std::to_string(param.min) + ", " + std::to_string(param.max) + "]`"
+                               : std::string()) +
+                          " | " + cell(param.doc) + " |\n"),
+                 ...);
+            },
+            K::parameters());
+    });
+    return "### Shape kinds\n\n" + kinds +
+           "\n| kind | parameter | type | default | range | meaning |\n|---|---|---|---|---|---|\n" + rows;
+}
+
 }  // namespace
 
 std::string referenceBeginMarker(std::string_view family) {
@@ -98,7 +149,8 @@ std::string parameterReference(std::string_view family) {
     if (family == "materials") return familyReference<materials::MaterialKinds::Desc>("Material kinds");
     if (family == "lights") return familyReference<lights::LightKinds::Desc>("Light kinds");
     if (family == "environments") return familyReference<environments::EnvironmentKinds::Desc>("Environment kinds");
-    throw std::invalid_argument("no reference for '" + std::string(family) + "'; expected materials, lights or environments");
+    if (family == "shapes") return shapeReference();
+    throw std::invalid_argument("no reference for '" + std::string(family) + "'; expected materials, lights, environments or shapes");
 }
 
 std::string parameterReference() {

@@ -79,7 +79,7 @@ TEST(Reference, AllFamiliesInOrder) {
     std::string all;
     for (const std::string_view family : kReferenceFamilies) all += (all.empty() ? "" : "\n") + parameterReference(family);
     EXPECT_EQ(parameterReference(), all);
-    EXPECT_THROW(parameterReference("shapes"), std::invalid_argument);
+    EXPECT_THROW(parameterReference("textures"), std::invalid_argument);
 }
 
 /// Checks every kind of \p Variant: described, each parameter named once and described, its range

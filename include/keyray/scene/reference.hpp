@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The reference tables of the kinds (materials, lights) as Markdown, generated from the kinds' own
+/// The reference tables of the kinds (materials, lights, environments, shapes) as Markdown, generated from the kinds' own
 /// parameter lists: the blocks of docs/scene-format.md between the marker lines below are this text,
 /// and a test checks that they still are. `scripts/update-docs.sh` rewrites them.
 
@@ -10,7 +10,7 @@
 namespace keyray::scene {
 
 /// The families of kinds that have a reference table, in the order the docs show them.
-inline constexpr std::string_view kReferenceFamilies[] = {"materials", "lights", "environments"};
+inline constexpr std::string_view kReferenceFamilies[] = {"materials", "lights", "environments", "shapes"};
 
 /// The marker lines around a family's generated block in the docs.
 std::string referenceBeginMarker(std::string_view family);
