@@ -29,7 +29,6 @@
 #include <memory>
 #include <mutex>
 #include <ostream>
-#include <regex>
 #include <sstream>
 
 namespace keyray::cli {
@@ -113,10 +112,10 @@ int stoppedBySignal(int signal, const std::string& where, std::size_t written, s
 }  // namespace
 
 Resolution parseResolution(const std::string& text) {
-    static const std::regex pattern(R"(^(\d{1,5})x(\d{1,5})$)");
-    std::smatch m;
-    if (!std::regex_match(text, m, pattern)) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + text + "'");
-    const Resolution r{std::stoi(m[1]), std::stoi(m[2])};
+    // The same parser as the scene's `resolution: WIDTHxHEIGHT`
+    const auto size = parseWidthHeight(text);
+    if (!size) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + text + "'");
+    const Resolution r{size->first, size->second};
     if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768)
         throw Error(ErrorKind::Usage, "--resolution: sizes must be 1 to 32768, got '" + text + "'");
     return r;
