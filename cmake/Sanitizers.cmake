@@ -13,6 +13,7 @@
 set(KEYRAY_SANITIZE "" CACHE STRING "Sanitizers, comma-separated: address, undefined, thread (thread excludes address)")
 
 set(KEYRAY_SANITIZERS "")
+set(KEYRAY_SANITIZER_FLAGS "")
 string(REPLACE "," ";" _keyray_requested "${KEYRAY_SANITIZE}")
 foreach(name IN LISTS _keyray_requested)
   string(STRIP "${name}" name)
@@ -40,6 +41,9 @@ if(KEYRAY_SANITIZERS)
   endif()
   add_compile_options(${_keyray_flags})
   add_link_options(${_keyray_flags})
+  # Programs built against these (instrumented) libraries outside this build, like the package tests'
+  # consumer projects, must link the sanitizer runtimes too
+  list(JOIN _keyray_flags " " KEYRAY_SANITIZER_FLAGS)
   # GCC's manual: "sanitizers tend to increase the rate of false positive warnings, most notably those
   # around -Wmaybe-uninitialized". Seen here inside libstdc++'s <regex> (from src/io/sequence.cpp),
   # never in a build without sanitizers, where the warning stays on.

@@ -6,7 +6,9 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sys/stat.h>
 
 namespace keyray::io {
@@ -45,6 +47,22 @@ void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, 
     writeFileAtomically(path, bytes.data(), bytes.size());
 }
 
+namespace {
+
+/// Whether \p path is a PNG file (by its signature) whose last 12 bytes are not the IEND chunk.
+bool pngLacksItsEnd(const std::string& path, std::size_t size) {
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static constexpr unsigned char kEnd[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    std::ifstream file(path, std::ios::binary);
+    unsigned char head[8] = {}, tail[12] = {};
+    if (!file.read(reinterpret_cast<char*>(head), 8) || std::memcmp(head, kSignature, 8) != 0) return false;
+    if (size < 8 + 12) return true;
+    if (!file.seekg(std::streamoff(size - 12)) || !file.read(reinterpret_cast<char*>(tail), 12)) return true;
+    return std::memcmp(tail, kEnd, 12) != 0;
+}
+
+}  // namespace
+
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode) {
     ExistingImage result;
     struct stat info {};
@@ -59,6 +77,12 @@ ExistingImage inspectImage(const std::string& path, const std::string& attribute
     result.state = ExistingImage::State::Unreadable;
     if (info.st_size == 0) {
         result.what = "it is empty (0 bytes)";
+        return result;
+    }
+    if (decode && pngLacksItsEnd(path, std::size_t(info.st_size))) {
+        // A cut-short PNG is the usual unfinished frame; telling it by its missing end chunk also keeps
+        // it away from libpng, whose error path (a longjmp through OpenImageIO) leaks
+        result.what = "it is truncated (a PNG without its IEND end chunk)";
         return result;
     }
     auto in = OIIO::ImageInput::open(path);
