@@ -3,7 +3,9 @@
 
 #include <keyray/cli/app.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <unistd.h>
 #include <fstream>
 #include <sstream>
@@ -45,5 +47,19 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+/// The whole file, as bytes (empty when it cannot be read).
+inline std::string readBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+/// The names of the entries of \p folder, sorted.
+inline std::vector<std::string> names(const std::filesystem::path& folder) {
+    std::vector<std::string> out;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) out.push_back(entry.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
 
 }  // namespace keyray::cli::testing

@@ -23,20 +23,10 @@
 namespace keyray::io {
 namespace {
 
+using cli::testing::names;
+using cli::testing::readBytes;
 using cli::testing::TempFolder;
 namespace fs = std::filesystem;
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-std::vector<std::string> names(const fs::path& folder) {
-    std::vector<std::string> out;
-    for (const auto& entry : fs::directory_iterator(folder)) out.push_back(entry.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
 
 /// A PID that no process has: a child that has exited and been reaped.
 pid_t deadPid() {

@@ -28,6 +28,8 @@ namespace {
 
 using testing::runCli;
 using testing::TempFolder;
+using testing::names;
+using testing::readBytes;
 namespace fs = std::filesystem;
 
 const char* kScene = R"(keyray: 1
@@ -41,18 +43,6 @@ objects:
     position: {keys: [[1, [-0.5, 0.5, 0]], [3, [0.5, 0.8, 0]]]}
   - {name: floor, shape: {type: plane, size: 20}}
 )";
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
-std::vector<std::string> names(const fs::path& folder) {
-    std::vector<std::string> out;
-    for (const auto& entry : fs::directory_iterator(folder)) out.push_back(entry.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
 
 int width(const std::string& path) {
     auto in = OIIO::ImageInput::open(path);

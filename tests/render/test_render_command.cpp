@@ -24,6 +24,7 @@ namespace {
 
 using testing::runCli;
 using testing::TempFolder;
+using testing::readBytes;
 
 const char* kSmallScene = R"(keyray: 1
 render: {resolution: [48, 32], frames: [1, 3], fps: 24, spp: 8, max_bounces: 3, seed: 5}
@@ -44,11 +45,6 @@ objects:
     rotation: {keys: [[1, [0, 0, 0]], [3, [0, 60, 0]]]}
   - {name: floor, shape: {type: plane, size: 20}, material: {color: "#808080"}}
 )";
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
 
 TEST(FrameSelection, RangesStepsAndLists) {
     EXPECT_EQ(io::parseFrameSelection("1-9:2,100"), (std::vector<int>{1, 3, 5, 7, 9, 100}));
