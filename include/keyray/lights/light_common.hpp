@@ -6,6 +6,7 @@
 /// of their unit shape), it samples a direction from a shading point, and for area lights gives the
 /// radiance and density of a hit on it.
 
+#include <keyray/core/math.hpp>
 #include <keyray/core/sampling.hpp>
 
 #include <glm/geometric.hpp>
@@ -42,6 +43,13 @@ inline void pointTowards(const glm::vec3& p, const glm::vec3& q, LightSample& ou
     const glm::vec3 d = q - p;
     out.distance = glm::length(d);
     out.wi = d / out.distance;
+}
+
+/// Where a light at \p position points at time t: towards its target when it has one, else along its
+/// direction; unit, straight down when neither gives a usable direction.
+template <typename Channel, typename OptionalChannel>
+glm::dvec3 aim(const glm::dvec3& position, const Channel& direction, const OptionalChannel& target, double t) {
+    return safeNormalize(target ? target->value(t) - position : direction.value(t), glm::dvec3(0, -1, 0));
 }
 
 /// A light that is a point, direction or cone: never hit by a ray, so nothing is emitted towards one

@@ -39,7 +39,7 @@ struct Quad {
     State evaluate(double t) const {
         State s;
         s.position = position.value(t);
-        s.direction = safeNormalize(target ? target->value(t) - s.position : direction.value(t), glm::dvec3(0, -1, 0));
+        s.direction = aim(s.position, direction, target, t);
         s.radiance = color.value(t) * intensity.value(t);
         s.size = size.value(t);
         return s;

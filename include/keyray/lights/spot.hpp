@@ -41,7 +41,7 @@ struct Spot {
     State evaluate(double t) const {
         State s;
         s.position = position.value(t);
-        s.direction = safeNormalize(target ? target->value(t) - s.position : direction.value(t), glm::dvec3(0, -1, 0));
+        s.direction = aim(s.position, direction, target, t);
         s.radiance = color.value(t) * intensity.value(t);
         const double a = glm::radians(glm::clamp(angle.value(t), 0.0, 90.0));
         const double b = glm::clamp(blend.value(t), 0.0, 1.0);
