@@ -78,7 +78,8 @@ add_library(keyray_render STATIC
   src/render/film.cpp
   src/render/renderer.cpp
 )
-target_link_libraries(keyray_render PUBLIC keyray_scene embree TBB::tbb)
+# render reads images (environment maps, textures) through io, the one layer that knows OpenImageIO
+target_link_libraries(keyray_render PUBLIC keyray_scene keyray_io embree TBB::tbb)
 
 add_library(keyray_io STATIC
   src/io/image_file.cpp
