@@ -97,6 +97,8 @@ add_library(keyray_cli STATIC
   src/cli/spline_demo.cpp
   src/cli/scene_commands.cpp
   src/cli/render_command.cpp
+  src/cli/chunks.cpp
+  src/cli/progress.cpp
   src/cli/provenance.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
@@ -192,6 +194,12 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+
+  # Farm tasks: chunks, --check, progress and logs, signals, kills and concurrent tasks (docs/farm.md)
+  add_executable(test_farm tests/farm/test_farm.cpp tests/farm/test_deploy.cpp)
+  target_link_libraries(test_farm PRIVATE keyray_cli yaml-cpp GTest::gtest_main)
+  target_compile_definitions(test_farm PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
+  gtest_discover_tests(test_farm DISCOVERY_TIMEOUT 60)
 endif()
 
 if(KEYRAY_BUILD_BENCHMARKS)

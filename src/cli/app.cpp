@@ -10,7 +10,6 @@
 #include <vector>
 
 namespace keyray::cli {
-namespace {
 
 int exitCode(ErrorKind kind) {
     switch (kind) {
@@ -24,8 +23,6 @@ int exitCode(ErrorKind kind) {
     }
     return kExitSoftware;
 }
-
-}  // namespace
 
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
     CLI::App app{"keyray: an offline renderer for key-framed animation"};

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <keyray/core/error.hpp>
 #include <keyray/scene/scene_desc.hpp>
 
 #include <cstdint>
@@ -31,6 +32,13 @@ struct RenderOptions {
     /// overwrite: render every frame; skipExisting: a regular file at a frame's path is enough to skip
     /// it; neither: skip a frame only when its file's provenance is the frame that would be rendered now
     bool overwrite = false, skipExisting = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
+    /// A farm task: block `chunk` (0-based, or from the scheduler's environment) of `chunkSize` frames
+    std::int64_t chunk = -1, chunkSize = 0;
+    bool chunkFromEnv = false;
+    /// --check: report the task's frames and memory, render nothing
+    bool check = false;
+    /// --progress style name ("" chooses by terminal) and the --log-json file ("" for none)
+    std::string progress, logJson;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.
@@ -39,6 +47,9 @@ struct Resolution {
 };
 /// Parses --resolution WIDTHxHEIGHT (1 to 32768 each). Throws keyray::Error (Usage).
 Resolution parseResolution(const std::string& text);
+
+/// The exit code of an error of kind \p kind (the README's table).
+int exitCode(ErrorKind kind);
 
 /// Renders the frames of \p scene as `keyray render` does; returns the exit code.
 int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err);

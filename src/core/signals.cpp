@@ -7,15 +7,17 @@ namespace {
 
 // A signal handler can only reach the program through a global; it is a sig_atomic_t, written by
 // the handler and read between tiles
-volatile std::sig_atomic_t receivedSignal = 0;
-struct sigaction previousInt, previousTerm;
+volatile std::sig_atomic_t receivedSignal = 0, receivedFinish = 0;
+struct sigaction previousInt, previousTerm, previousUsr1;
 
 extern "C" void recordSignal(int signal) { receivedSignal = signal; }
+extern "C" void recordFinish(int signal) { receivedFinish = signal; }
 
 }  // namespace
 
 StopOnSignals::StopOnSignals() {
     receivedSignal = 0;
+    receivedFinish = 0;
     struct sigaction action {};
     action.sa_handler = recordSignal;
     sigemptyset(&action.sa_mask);
@@ -23,13 +25,23 @@ StopOnSignals::StopOnSignals() {
     action.sa_flags = SA_RESETHAND | SA_RESTART;
     sigaction(SIGINT, &action, &previousInt);
     sigaction(SIGTERM, &action, &previousTerm);
+    // SIGUSR1 (Slurm's --signal before a time limit) only asks to stop after the current frame; a
+    // second one asks the same again, so it keeps its handler
+    struct sigaction finish {};
+    finish.sa_handler = recordFinish;
+    sigemptyset(&finish.sa_mask);
+    finish.sa_flags = SA_RESTART;
+    sigaction(SIGUSR1, &finish, &previousUsr1);
 }
 
 StopOnSignals::~StopOnSignals() {
     sigaction(SIGINT, &previousInt, nullptr);
     sigaction(SIGTERM, &previousTerm, nullptr);
+    sigaction(SIGUSR1, &previousUsr1, nullptr);
 }
 
 int stopSignal() { return receivedSignal; }
+
+int finishSignal() { return receivedFinish; }
 
 }  // namespace keyray

@@ -5,29 +5,53 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <regex>
 #include <sstream>
 
 namespace keyray::io {
 
+namespace {
+
+/// A frame number of a selection, parsed into 64 bits so that no value overflows, then refused
+/// when outside the scene's int frame numbers.
+int frameNumber(const std::string& digits, const std::string& part) {
+    std::int64_t value = 0;
+    const bool negative = digits[0] == '-';
+    for (std::size_t i = negative ? 1 : 0; i < digits.size(); ++i) {
+        value = value * 10 + (digits[i] - '0');
+        if (value > std::int64_t(1) << 40) break;  // far outside int already: stop before 64 bits overflow
+    }
+    if (negative) value = -value;
+    if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+        throw Error(ErrorKind::Usage, "--frames: " + digits + " in '" + part + "' is outside the frame numbers keyray renders (" +
+                                          std::to_string(std::numeric_limits<int>::min()) + " to " +
+                                          std::to_string(std::numeric_limits<int>::max()) + ")");
+    return int(value);
+}
+
+}  // namespace
+
 std::vector<int> parseFrameSelection(const std::string& text) {
-    static const std::regex item(R"(^\s*(-?\d+)\s*(?:-\s*(-?\d+)\s*(?::\s*(\d+)\s*)?)?$)");
+    // "A-B" (keyray's), "A..B" (Blender's), each with an optional ":STEP"
+    static const std::regex item(R"(^\s*(-?\d+)\s*(?:(?:-|\.\.)\s*(-?\d+)\s*(?::\s*(\d+)\s*)?)?$)");
     std::vector<int> frames;
     std::istringstream in(text);
     std::string part;
     while (std::getline(in, part, ',')) {
         std::smatch m;
         if (!std::regex_match(part, m, item))
-            throw Error(ErrorKind::Usage, "--frames: expected N, A-B or A-B:STEP separated by commas, got '" + part + "'");
-        const long first = std::stol(m[1]);
-        const long last = m[2].matched ? std::stol(m[2]) : first;
-        const long step = m[3].matched ? std::stol(m[3]) : 1;
+            throw Error(ErrorKind::Usage, "--frames: expected N, A-B, A..B or A-B:STEP separated by commas, got '" + part + "'");
+        const std::int64_t first = frameNumber(m[1], part);
+        const std::int64_t last = m[2].matched ? frameNumber(m[2], part) : first;
+        const std::int64_t step = m[3].matched ? frameNumber(m[3], part) : 1;
         if (last < first) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' ends before it starts");
         if (step < 1) throw Error(ErrorKind::Usage, "--frames: the step in '" + part + "' must be at least 1");
         if (last - first > 10'000'000) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' is too long");
-        for (long f = first; f <= last; f += step) frames.push_back(int(f));
+        for (std::int64_t f = first; f <= last; f += step) frames.push_back(int(f));
     }
     if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no frames selected");
     std::sort(frames.begin(), frames.end());

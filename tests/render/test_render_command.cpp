@@ -54,7 +54,7 @@ TEST(FrameSelection, RangesStepsAndLists) {
         io::parseFrameSelection("1-x");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--frames: expected N, A-B or A-B:STEP separated by commas, got '1-x'");
+        EXPECT_STREQ(e.what(), "--frames: expected N, A-B, A..B or A-B:STEP separated by commas, got '1-x'");
     }
     EXPECT_THROW(io::parseFrameSelection("9-1"), Error);
     EXPECT_THROW(io::parseFrameSelection("1-9:0"), Error);

@@ -10,6 +10,7 @@ namespace keyray::cli {
 enum ExitCode : int {
     kExitOk = 0,
     kExitFailure = 1,         ///< a comparison failed (keyray compare)
+    kExitNothingToDo = 3,     ///< keyray render --check: every frame of the task is up to date
     kExitUsage = 64,          ///< bad command line
     kExitDataError = 65,      ///< invalid scene or input data
     kExitNoInput = 66,        ///< an input file is missing or unreadable
@@ -17,6 +18,7 @@ enum ExitCode : int {
     kExitSoftware = 70,       ///< internal error
     kExitCannotCreate = 73,   ///< an output file cannot be created
     kExitIoError = 74,        ///< reading or writing failed part-way
+    kExitStoppedToResume = 75,  ///< stopped by SIGUSR1 after a whole frame: run again (requeue) to finish
 };
 
 /// Runs the keyray command line. Normal output goes to \p out, diagnostics to \p err.

@@ -5,7 +5,8 @@
 /// stopSignal() between tiles and frames, finishes or removes what it is writing, and returns
 /// 128 + the signal (130, 143). A second signal of the same kind kills at once (the default action),
 /// for a user who does not want to wait; what that leaves behind is a stale temporary file, which
-/// the next run removes.
+/// the next run removes. SIGUSR1 is gentler: it is recorded apart (finishSignal()), and the work
+/// finishes the frame it renders before it stops.
 
 namespace keyray {
 
@@ -21,5 +22,8 @@ public:
 
 /// The signal received since the guard was made (SIGINT, SIGTERM), or 0.
 int stopSignal();
+
+/// SIGUSR1 when it was received since the guard was made (finish the current frame, then stop), or 0.
+int finishSignal();
 
 }  // namespace keyray

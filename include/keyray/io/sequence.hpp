@@ -8,8 +8,9 @@
 
 namespace keyray::io {
 
-/// Parses a frame selection: comma-separated items, each a frame "N", a range "A-B", or a range with a
-/// step "A-B:S". Frames are returned sorted, without duplicates. Throws keyray::Error (Usage).
+/// Parses a frame selection: comma-separated items, each a frame "N", a range "A-B" or "A..B"
+/// (Blender's spelling), or a range with a step "A-B:S". Frames are returned sorted, without
+/// duplicates. Numbers outside int are refused, never wrapped. Throws keyray::Error (Usage).
 std::vector<int> parseFrameSelection(const std::string& text);
 
 /// The file name of \p frame in \p pattern: the last run of '#' becomes the zero-padded frame number
