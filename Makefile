@@ -3,6 +3,7 @@
 #   make test            installs what is missing, builds, runs the whole test suite
 #   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
 #   make lint            clang-tidy (the checks in .clang-tidy) over src/, with build/'s compile commands
+#   make test-slurm      the farm path on a real one-node Slurm started here (root; installs slurm-wlm and munge)
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -12,7 +13,7 @@ SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
-.PHONY: all deps build binary demo test test-sanitize lint bench clean
+.PHONY: all deps build binary demo test test-sanitize test-slurm lint bench clean
 
 all: build
 
@@ -42,6 +43,11 @@ $(SANITIZE_BUILD)/CMakeCache.txt:
 test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
+# A one-node Slurm (scripts/slurm-local.sh): job arrays of chunks, scancel and requeue, SIGUSR1, a bad
+# scene; stops what it started; fails (not skips) where Slurm cannot start. At most 10 minutes.
+test-slurm: binary
+	timeout 600 scripts/test-slurm.sh $(BUILD)
 
 # compile_commands.json is written when build/ is configured: nothing needs compiling first
 lint: $(BUILD)/CMakeCache.txt

@@ -21,6 +21,7 @@
 #SBATCH --signal=USR1@120
 #SBATCH --cpus-per-task=1
 #SBATCH --output=keyray-render-%A_%a.log
+#SBATCH --open-mode=append
 set -u
 
 # srun makes keyray a job step, the one --signal signals
