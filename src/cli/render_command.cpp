@@ -81,9 +81,11 @@ std::size_t residentBytes() {
     return read == 2 ? std::size_t(resident) * std::size_t(sysconf(_SC_PAGESIZE)) : 0;
 }
 
-std::string mebibytes(std::size_t bytes) {
+/// "12.3 MiB", "4.5 KiB".
+std::string byteSize(std::size_t bytes) {
     std::ostringstream out;
-    out << std::fixed << std::setprecision(1) << double(bytes) / (1024.0 * 1024.0) << " MiB";
+    const bool small = bytes < 1024 * 1024;
+    out << std::fixed << std::setprecision(1) << double(bytes) / (small ? 1024.0 : 1024.0 * 1024.0) << (small ? " KiB" : " MiB");
     return out.str();
 }
 
@@ -137,10 +139,10 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
     const std::size_t pixels = std::size_t(renderer.width()) * std::size_t(renderer.height());
     // The accumulation buffer, and the float image written from it (at most 11 channels: RGBA, Z, N, albedo)
     const std::size_t film = pixels * (sizeof(render::Pixel) + 11 * sizeof(float));
-    out << "memory: geometry " << mebibytes(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
-        << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with its BVH added " << mebibytes(built)
-        << " to the process), film " << mebibytes(film) << " (" << renderer.width() << "x" << renderer.height()
-        << "), total about " << mebibytes(std::max(arrays, built) + film) << "\n";
+    out << "memory: geometry " << byteSize(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
+        << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with Embree (device and BVHs) added " << byteSize(built)
+        << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height()
+        << "), total about " << byteSize(std::max(arrays, built) + film) << "\n";
     return int(kExitOk);
 }
 

@@ -166,8 +166,8 @@ TEST(FarmRender, CheckTellsMissingStaleAndUpToDateAndRendersNothing) {
                                  "frame 4: " + dir.file("f_4.png") + ": missing\n"
                                  "to render: frames 3-4; up to date: 2 of 4\n";
     EXPECT_EQ(check.out.substr(0, expected.size()), expected);
-    EXPECT_TRUE(std::regex_search(check.out, std::regex("\nmemory: geometry [0-9.]+ MiB \\(14 triangles in 2 shapes; building it with its "
-                                                        "BVH added [0-9.]+ MiB to the process\\), film [0-9.]+ MiB \\(64x36\\), total about [0-9.]+ MiB\n$")))
+    EXPECT_TRUE(std::regex_search(check.out, std::regex("\nmemory: geometry 0\\.9 KiB \\(14 triangles in 2 shapes; building it with Embree "
+                                                        "\\(device and BVHs\\) added [0-9.]+ [KM]iB to the process\\), film 207\\.0 KiB \\(64x36\\), total about [0-9.]+ [KM]iB\n$")))
         << check.out;
     EXPECT_EQ(testing::names(dir.path()), (std::vector<std::string>{"f_1.png", "f_2.png", "f_3.png", "s.yaml"}));
     const auto done = runCli({"render", scene, "-o", pattern, "--frames", "1..2", "--check"});
