@@ -310,6 +310,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
 
     std::vector<FrameRecord> records;
     std::vector<int> todo;
+    std::vector<std::string> todoReasons;  // why each frame to render is rendered again ("" when missing)
     std::vector<std::pair<std::string, std::vector<int>>> reasons;  // why frames are rendered again, in order
     for (const PlannedFrame& f : plan) {
         if (f.state == PlannedFrame::State::UpToDate) {
@@ -317,6 +318,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
             continue;
         }
         todo.push_back(f.frame);
+        todoReasons.push_back(f.reason);
         if (f.reason.empty()) continue;
         auto same = std::find_if(reasons.begin(), reasons.end(), [&](const auto& entry) { return entry.first == f.reason; });
         if (same == reasons.end()) reasons.emplace_back(f.reason, std::vector<int>{f.frame});
@@ -373,7 +375,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         }
         progress.frameStarted(i, frame);
         render::FrameStats stats;
-        FrameRecord record{frame, path, "rendered", "", 0, 0};
+        FrameRecord record{frame, path, "rendered", todoReasons[i], 0, 0};
         try {
             io::createParentFolder(path);
             const render::Film film = renderer->render(
