@@ -53,18 +53,30 @@ cd "$work"
 
 # The value of FIELD in `scontrol show job JOB` (JobState, ExitCode, Restarts, ...)
 field() { scontrol show job "$1" -o 2> /dev/null | tr ' ' '\n' | sed -n "s/^$2=//p" | head -1; }
-# Waits (at most $3 seconds) until job $1 is in one of the states $2 (a regex)
+# Waits (at most $3 seconds) until job $1 is in one of the states $2 (a regex); a job that ends in
+# another state fails at once
 wait_state() {
-    local deadline=$((SECONDS + $3))
+    local deadline=$((SECONDS + $3)) state
     while [ $SECONDS -lt $deadline ]; do
-        [[ "$(field "$1" JobState)" =~ ^($2)$ ]] && return 0
+        state=$(field "$1" JobState)
+        [[ "$state" =~ ^($2)$ ]] && return 0
+        [[ "$state" =~ ^(COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE)$ ]] && break
         sleep 0.5
     done
-    fail "job $1 is $(field "$1" JobState) after $3 s, not $2"
+    fail "job $1 is $state after $(($3 - deadline + SECONDS)) s, not $2"
     return 1
 }
-# Requeued jobs wait two minutes before they are eligible again (Slurm's default): start them now
-release() { scontrol update JobId="$1" StartTime=now > /dev/null; }
+# Requeued jobs wait two minutes before they are eligible again (Slurm's default): start them now, once
+# the node has finished with their first run (started earlier, a batch job is refused: "Job credential
+# revoked")
+release() {
+    local deadline=$((SECONDS + 30))
+    until [ "$(sinfo -h -N -o %t)" = idle ]; do
+        [ $SECONDS -lt $deadline ] || { fail "the node is $(sinfo -h -N -o %t) 30 s after job $1 ended"; return 1; }
+        sleep 0.2
+    done
+    scontrol update JobId="$1" StartTime=now > /dev/null
+}
 # No keyray temporary file (.NAME.tmpPID-RANDOM.EXT) in folder $1
 no_temporaries() {
     local found
@@ -142,7 +154,7 @@ same_frames cancelled slow-ref && ok "requeued after scancel: the set is complet
 job=$(submit_slow warned)
 wait_frame "${job}_0" 1
 scancel --signal=USR1 "${job}_0"
-wait_state "${job}_0" "PENDING|REQUEUED|REQUEUE_HOLD" 60 && release "${job}_0"
+wait_state "${job}_0" "PENDING" 60 && release "${job}_0"
 wait_state "${job}_0" COMPLETED 120 || true
 grep -q "keyray: stopped by SIGUSR1 after frame" "keyray-render-${job}_0.log" || fail "no SIGUSR1 stop in the log"
 grep -q "requeued to finish its chunk" "keyray-render-${job}_0.log" || fail "the task did not requeue itself"
