@@ -28,9 +28,19 @@ sed "s/frames: \[1, 4\]/frames: [1, $frames]/" "$root/scenes/bench/spheres.yaml"
 export KEYRAY_SCENE=scene.yaml KEYRAY_ARGS="--resolution $resolution --spp $spp"
 
 now() { date +%s.%N; }
-report() {  # $1: label, $2: start, $3: end
-    awk -v label="$1" -v start="$2" -v end="$3" -v n="$frames" \
-        'BEGIN { t = end - start; printf "| %s | %.2f | %.1f |\n", label, t, n * 60 / t }'
+report() {  # $1: label, $2: start, $3: end, $4: the tasks' wait from submission to start (Slurm runs)
+    awk -v label="$1" -v start="$2" -v end="$3" -v n="$frames" -v wait="${4:--}" \
+        'BEGIN { t = end - start; printf "| %s | %.2f | %.1f | %s |\n", label, t, n * 60 / t, wait }'
+}
+# "2, 3": seconds from SubmitTime to StartTime of each task of array job $1 (Slurm's own timestamps)
+queue_waits() {
+    local k waits="" submit start
+    for k in $(seq 0 $(($2 - 1))); do
+        submit=$(scontrol show job "${1}_$k" -o | tr ' ' '\n' | sed -n 's/^SubmitTime=//p')
+        start=$(scontrol show job "${1}_$k" -o | tr ' ' '\n' | sed -n 's/^StartTime=//p')
+        waits="$waits${waits:+, }$(( $(date -d "$start" +%s) - $(date -d "$submit" +%s) ))"
+    done
+    echo "$waits"
 }
 local_run() {  # $1: threads
     local start end
@@ -47,13 +57,13 @@ slurm_run() {  # $1: tasks
     while [ -n "$(squeue -h -j "$job" 2> /dev/null)" ]; do sleep 0.05; done
     end=$(now)
     [ "$(ls "$work/slurm$1" | wc -l)" = "$frames" ] || { echo "bench-farm: the array left $(ls "$work/slurm$1" | wc -l) of $frames frames" >&2; exit 1; }
-    report "Slurm array, $1 task$([ "$1" = 1 ] || echo s) of 1 thread" "$start" "$end"
+    report "Slurm array, $1 task$([ "$1" = 1 ] || echo s) of 1 thread" "$start" "$end" "$(queue_waits "$job" "$1")"
 }
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); $frames frames at $resolution, $spp spp"
 echo
-echo "| run | seconds | frames per minute |"
-echo "|---|---:|---:|"
+echo "| run | seconds | frames per minute | tasks' wait from sbatch to start (s) |"
+echo "|---|---:|---:|---:|"
 local_run 2
 local_run 1
 slurm_run 1
