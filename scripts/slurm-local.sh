@@ -5,6 +5,8 @@
 # exactly those three daemons, by the pids in their pid files, and cancels the jobs they ran.
 #
 # Ports 16817/16818 (not Slurm's defaults), so that a system Slurm, if any, is left alone.
+# cred_expire=10: a requeued job waits this long before it is eligible again (120 s by default; the
+# node refuses it sooner, "Job credential revoked"), so that the tests' requeues take seconds.
 
 slurm_need() {
     if [ "$(id -u)" != 0 ]; then
@@ -46,7 +48,7 @@ SlurmdPort=16818
 SlurmUser=root
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$SLURM_DIR/munge/munge.socket
+AuthInfo=socket=$SLURM_DIR/munge/munge.socket,cred_expire=10
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres

@@ -5,8 +5,9 @@
 #   1. a scene as a job array of chunks plus the dependent encode job (deploy/slurm/submit.sh): every
 #      frame exists once, its pixels equal a single-machine render, the video has every frame, and
 #      the cleanup job (afternotok) never runs;
-#   2. a task cancelled with scancel mid-frame leaves no partial or temporary file, and requeued it
-#      completes the set, equal to a single-machine render;
+#   2. a task cancelled with scancel mid-frame leaves no partial or temporary file, the cleanup job
+#      lists the frames left and the encode job is cancelled; requeued, the task completes the set,
+#      equal to a single-machine render;
 #   3. SIGUSR1 (what --signal=USR1@120 sends before a time limit) makes the task finish its frame and
 #      requeue itself, and the requeued task completes the set;
 #   4. a task with a bad scene fails at once with exit 65 and is not retried.
@@ -66,17 +67,6 @@ wait_state() {
     fail "job $1 is $state after $(($3 - deadline + SECONDS)) s, not $2"
     return 1
 }
-# Requeued jobs wait two minutes before they are eligible again (Slurm's default): start them now, once
-# the node has finished with their first run (started earlier, a batch job is refused: "Job credential
-# revoked")
-release() {
-    local deadline=$((SECONDS + 30))
-    until [ "$(sinfo -h -N -o %t)" = idle ]; do
-        [ $SECONDS -lt $deadline ] || { fail "the node is $(sinfo -h -N -o %t) 30 s after job $1 ended"; return 1; }
-        sleep 0.2
-    done
-    scontrol update JobId="$1" StartTime=now > /dev/null
-}
 # No keyray temporary file (.NAME.tmpPID-RANDOM.EXT) in folder $1
 no_temporaries() {
     local found
@@ -131,11 +121,19 @@ wait_frame() {
         sleep 0.1
     done
 }
-job=$(submit_slow cancelled)
+# Submitted as a whole job (submit.sh), so that the failed chunk also runs the cleanup job and
+# cancels the encode job
+read -r job encode cleanup < <("$root/deploy/slurm/submit.sh" slow.yaml "$work/cancelled/f_####.png" "$work/cancelled.mp4" 4)
 wait_frame "${job}_0" 1
 sleep 0.3
 scancel "${job}_0"
 wait_state "${job}_0" CANCELLED 30 || true
+wait_state "$cleanup" COMPLETED 60 || true
+missing="keyray-missing-$cleanup.txt"
+grep -q "^frame 4: $work/cancelled/f_0004.png: missing$" "$missing" 2> /dev/null && grep -q "^to render: frames [23]-4;" "$missing" &&
+    ok "the cleanup job (afternotok) listed the frames left to render ($(grep '^to render' "$missing"))" ||
+    fail "cleanup report: $(cat "$missing" 2> /dev/null || echo "no $missing")"
+[ "$(field "$encode" JobState)" = CANCELLED ] && ok "the encode job was cancelled" || fail "encode job: $(field "$encode" JobState)"
 grep -q "keyray: stopped by SIGTERM while rendering frame" "keyray-render-${job}_0.log" &&
     ok "scancel stopped the task in the middle of a frame" || fail "no mid-frame stop in the log: $(tail -3 "keyray-render-${job}_0.log")"
 no_temporaries cancelled && ok "no temporary file after scancel"
@@ -143,7 +141,6 @@ for f in cancelled/*.png; do
     "$KEYRAY" compare "$f" "slow-ref/$(basename "$f")" --fail 0 --failpercent 0 --hardfail 0 > /dev/null 2>&1 || fail "$f is not whole"
 done
 scontrol requeue "${job}_0"
-release "${job}_0"
 wait_state "${job}_0" COMPLETED 120 || true
 [ "$(field "${job}_0" Restarts)" = 1 ] || fail "restarts: $(field "${job}_0" Restarts)"
 grep -q "^skipped [0-9]* frames\? that \(is\|are\) up to date" "keyray-render-${job}_0.log" || fail "the requeued task did not skip the finished frames"
@@ -154,7 +151,6 @@ same_frames cancelled slow-ref && ok "requeued after scancel: the set is complet
 job=$(submit_slow warned)
 wait_frame "${job}_0" 1
 scancel --signal=USR1 "${job}_0"
-wait_state "${job}_0" "PENDING" 60 && release "${job}_0"
 wait_state "${job}_0" COMPLETED 120 || true
 grep -q "keyray: stopped by SIGUSR1 after frame" "keyray-render-${job}_0.log" || fail "no SIGUSR1 stop in the log"
 grep -q "requeued to finish its chunk" "keyray-render-${job}_0.log" || fail "the task did not requeue itself"
