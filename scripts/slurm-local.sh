@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # A one-node Slurm on this machine, without systemd, for scripts/test-slurm.sh and
 # scripts/bench-farm.sh (source it). slurm_start DIR installs what is missing (Debian's slurm-wlm and
 # munge; root), starts munged as the munge user and slurmctld and slurmd as root, all with their
@@ -75,8 +76,7 @@ CONF
     slurmctld -f "$SLURM_CONF" -i || { echo "slurm-local: slurmctld did not start (see $SLURM_DIR/slurmctld.log)" >&2; return 1; }
     slurmd -f "$SLURM_CONF" -N localhost || { echo "slurm-local: slurmd did not start (see $SLURM_DIR/slurmd.log)" >&2; return 1; }
 
-    local i
-    for i in $(seq 1 60); do
+    for _ in $(seq 1 60); do
         if [ "$(sinfo -h -N -o %t 2> /dev/null)" = idle ]; then return 0; fi
         sleep 0.5
     done
