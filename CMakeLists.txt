@@ -122,9 +122,9 @@ if(KEYRAY_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   include(GoogleTest)
   # KEYRAY_DCHECK, both on and off, whatever the build type
-  add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp)
+  add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp tests/core/test_distribution.cpp)
   target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(test_core PRIVATE GTest::gtest_main)
+  target_link_libraries(test_core PRIVATE GTest::gtest_main glm::glm)
   gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
   add_executable(test_anim
@@ -145,6 +145,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_reference.cpp
+    tests/scene/test_environment_loader.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -159,13 +160,13 @@ if(KEYRAY_BUILD_TESTS)
   endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
-    tests/render/test_outputs.cpp)
+    tests/render/test_outputs.cpp tests/render/test_environment.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path)
+  foreach(case materials lights interpolations hierarchy exr orbit path envmap)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
@@ -175,6 +176,13 @@ if(KEYRAY_BUILD_TESTS)
   add_test(NAME render.blender_units
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/blender_units.sh $<TARGET_FILE:keyray> ${PROJECT_BINARY_DIR}/blender-units)
   set_tests_properties(render.blender_units PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+  # The map environment's orientation against Cycles' (docs/rendering.md, "Environment maps"); skipped
+  # (77) without blender on PATH
+  add_test(NAME render.blender_envmap
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/blender_envmap.sh $<TARGET_FILE:keyray>
+                   ${PROJECT_SOURCE_DIR}/scenes/hdri/sunset.exr ${PROJECT_BINARY_DIR}/blender-envmap)
+  set_tests_properties(render.blender_envmap PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
   # Every frame of every example scene: rendered tiny, each read back and refused when black, one
   # colour or NaN

@@ -76,6 +76,7 @@ std::string sceneContentHash(const scene::SceneDesc& scene) {
             },
             object.shape.kind);
     }
+    if (const auto* map = std::get_if<environments::Map>(&scene.environment.kind)) files.push_back(map->file);
     std::sort(files.begin(), files.end());
     files.erase(std::unique(files.begin(), files.end()), files.end());
     for (const std::string& file : files) {

@@ -247,6 +247,9 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (todo.empty()) return int(kExitOk);
 
     render::Renderer renderer(scene, settings);
+    if (const render::EnvironmentMap* map = renderer.environmentMap(); map && !options.quiet)
+        if (const std::string w = map->warning(std::get<environments::Map>(scene.environment.kind).file); !w.empty())
+            err << "keyray: warning: " << w << "\n";
     const double buildSeconds = secondsSince(start);
     Progress progress(err, isatty(STDERR_FILENO) != 0, options.quiet, todo.size());
     render::FrameStats total;

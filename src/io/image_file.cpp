@@ -1,5 +1,6 @@
 #include <keyray/io/image_file.hpp>
 
+#include <keyray/core/color.hpp>
 #include <keyray/core/error.hpp>
 #include <keyray/io/atomic_file.hpp>
 
@@ -101,6 +102,33 @@ ExistingImage inspectImage(const std::string& path, const std::string& attribute
     result.state = ExistingImage::State::Image;
     result.attribute = in->spec().get_string_attribute(attribute);
     return result;
+}
+
+FloatImage readFloatRgb(const std::string& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot be read as an image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.depth > 1 || spec.nchannels < 1)
+        throw Error(ErrorKind::MissingInput, path + ": not a 2-D image");
+    FloatImage image;
+    image.width = spec.width;
+    image.height = spec.height;
+    const std::size_t pixels = std::size_t(spec.width) * std::size_t(spec.height);
+    // Only the channels kept are decoded: an 8k x 4k RGBA map never exists as floats with its alpha
+    const int channels = spec.nchannels >= 3 ? 3 : 1;
+    image.rgb.resize(pixels * 3);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, image.rgb.data()) || in->has_error())
+        throw Error(ErrorKind::MissingInput, path + ": cannot be decoded: " + in->geterror());
+    if (channels == 1)
+        for (std::size_t i = pixels; i-- > 0;) image.rgb[3 * i] = image.rgb[3 * i + 1] = image.rgb[3 * i + 2] = image.rgb[i];
+    const bool integer = spec.format.basetype != OIIO::TypeDesc::FLOAT && spec.format.basetype != OIIO::TypeDesc::HALF &&
+                         spec.format.basetype != OIIO::TypeDesc::DOUBLE;
+    const std::string space = spec.get_string_attribute("oiio:ColorSpace");
+    if (integer && space != "Linear" && space != "linear")
+        for (float& c : image.rgb) c = srgbToLinear(c);
+    return image;
 }
 
 }  // namespace keyray::io

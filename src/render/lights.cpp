@@ -1,9 +1,13 @@
 #include <keyray/render/lights.hpp>
 
+#include <keyray/core/error.hpp>
+#include <keyray/io/image_file.hpp>
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace keyray::render {
 namespace {
@@ -16,16 +20,14 @@ float areaJacobian(const Instance& instance, const glm::vec3& objectNormal) {
     return std::fabs(instance.determinant) * glm::length(instance.normalFromObject * objectNormal);
 }
 
-glm::vec3 environmentRadiance(const scene::EnvironmentState& environment, const glm::vec3& d) {
-    return std::visit([&](const auto& state) { return state.radiance(d); }, environment);
-}
-
 EmitterHit emitterHit(const SurfaceHit& hit) { return {hit.position, hit.geometricNormal, hit.objectNormal}; }
 
 }  // namespace
 
-LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
-    : scene_(scene), emitterOf_(scene.instances().size(), -1), environment_(frame.environment) {
+LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const EnvironmentMap* map)
+    : scene_(scene), emitterOf_(scene.instances().size(), -1), environment_{frame.environment, map} {
+    if (std::holds_alternative<environments::Map::State>(frame.environment) && !map)
+        throw Error(ErrorKind::Internal, "a map environment without its texels (loadEnvironmentMap)");
     // Delta lights: sampled, never hit
     for (const scene::LightState& light : frame.lights)
         std::visit(
@@ -70,15 +72,20 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
         emitterOf_[i] = int(lights_.size());
         lights_.push_back(Entry{std::move(*emitter), int(i)});
     }
-    hasEnvironment_ = std::visit([](const auto& state) { return state.emits(); }, environment_);
-    if (hasEnvironment_) lights_.push_back(Entry{EnvironmentEmitter{environment_}, -1});
+    hasEnvironment_ = std::visit([](const auto& state) { return state.emits(); }, environment_.environment);
+    if (hasEnvironment_) lights_.push_back(Entry{environment_, -1});
 }
 
-glm::vec3 LightSet::environment(const glm::vec3& d) const { return environmentRadiance(environment_, d); }
+glm::vec3 LightSet::environment(const glm::vec3& d) const { return environment_.radiance(d); }
+
+glm::vec3 LightSet::background(const glm::vec3& d) const {
+    if (const auto* map = std::get_if<environments::Map::State>(&environment_.environment); map && !map->backgroundIsMap)
+        return map->backgroundColor;
+    return environment_.radiance(d);
+}
 
 float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const {
-    if (!hasEnvironment_) return 0;
-    return std::max(0.0f, glm::dot(direction, n)) / kPi * selection();
+    return hasEnvironment_ ? environment_.pdf(direction, n, selection()) : 0;
 }
 
 bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
@@ -106,14 +113,114 @@ float LightSet::pdfHit(const glm::vec3& p, const SurfaceHit& hit) const {
 
 // --- The emitters that are not light kinds ---
 
+glm::vec3 LightSet::EnvironmentEmitter::radiance(const glm::vec3& d) const {
+    return std::visit(
+        scene::Overloaded{[&](const environments::Map::State& state) { return state.radiance(d, map->image); },
+                          [&](const auto& state) { return state.radiance(d); }},
+        environment);
+}
+
+float LightSet::EnvironmentEmitter::pdf(const glm::vec3& direction, const glm::vec3& n, float select) const {
+    if (const auto* state = std::get_if<environments::Map::State>(&environment)) {
+        if (state->sampling == environments::MapSampling::Uniform) return select / (4 * kPi);
+        return select * map->pdf(state->uvOf(direction));
+    }
+    return std::max(0.0f, glm::dot(direction, n)) / kPi * select;
+}
+
 bool LightSet::EnvironmentEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const {
-    const Frame frame(n);
-    out.wi = frame.toWorld(cosineHemisphere(u));
+    const auto* state = std::get_if<environments::Map::State>(&environment);
+    if (state && state->sampling == environments::MapSampling::Importance) {
+        float pdfUv, sinTheta;
+        const glm::vec2 uv = map->distribution.sample(u, pdfUv);
+        out.wi = state->directionOf(uv, sinTheta);
+        if (!(sinTheta > 0)) return false;
+        out.pdf = select * pdfUv / (2 * kPi * kPi * sinTheta);
+    } else if (state) {
+        out.wi = uniformSphere(u);
+        out.pdf = select / (4 * kPi);
+    } else {
+        const Frame frame(n);
+        out.wi = frame.toWorld(cosineHemisphere(u));
+        out.pdf = std::max(0.0f, glm::dot(out.wi, n)) / kPi * select;
+    }
     out.distance = kInfinity;
-    out.radiance = environmentRadiance(environment, out.wi);
-    out.pdf = std::max(0.0f, glm::dot(out.wi, n)) / kPi * select;
+    out.radiance = radiance(out.wi);
     out.delta = false;
-    return out.pdf > 0;
+    return out.pdf > 0 && std::isfinite(out.pdf);
+}
+
+// --- Environment maps ---
+
+EnvironmentMap::EnvironmentMap(environments::LatLongImage texels) : image(std::move(texels)) {
+    const int w = image.width, h = image.height;
+    for (float& c : image.rgb) {
+        if (!std::isfinite(c)) {
+            ++nonFiniteTexels;
+        } else if (c < 0) {
+            ++negativeTexels;
+            mostNegative = std::min(mostNegative, c);
+        } else {
+            continue;
+        }
+        c = 0;
+    }
+    // Luminance per texel, then per cell (a texel, or a block of texels in maps over 2048 x 1024) the
+    // mean of the bilinear lookup over the cell: the block's texels and, with weight 1/8 per axis, the
+    // texels around it (so the density is never 0 where a lookup is not), half of the block's edge
+    // texels' weight going to them; separable, along x and then along y
+    std::vector<float> luminance(std::size_t(w) * std::size_t(h));
+    for (std::size_t i = 0; i < luminance.size(); ++i)
+        luminance[i] = 0.2126f * image.rgb[3 * i] + 0.7152f * image.rgb[3 * i + 1] + 0.0722f * image.rgb[3 * i + 2];
+    const int bx = (w + kMaxDistributionWidth - 1) / kMaxDistributionWidth, by = (h + kMaxDistributionWidth / 2 - 1) / (kMaxDistributionWidth / 2);
+    const int cw = (w + bx - 1) / bx, ch = (h + by - 1) / by;
+    const auto footprint = [](int cell, int block, int size, auto&& add) {
+        const int first = cell * block, last = std::min(size, first + block) - 1;
+        const double count = double(last - first + 1);
+        add(first - 1, 0.125 / count);
+        for (int t = first; t <= last; ++t) add(t, ((t == first) + (t == last) ? 1 - 0.125 * ((t == first) + (t == last)) : 1.0) / count);
+        add(last + 1, 0.125 / count);
+    };
+    std::vector<double> rows(std::size_t(cw) * std::size_t(h), 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int cx = 0; cx < cw; ++cx)
+            footprint(cx, bx, w, [&](int x, double weight) {
+                rows[std::size_t(y) * std::size_t(cw) + std::size_t(cx)] += weight * double(luminance[std::size_t(y) * std::size_t(w) + std::size_t((x % w + w) % w)]);
+            });
+    std::vector<float> cells(std::size_t(cw) * std::size_t(ch));
+    for (int cy = 0; cy < ch; ++cy) {
+        const float sinTheta = std::sin((float(cy) + 0.5f) / float(ch) * kPi);
+        for (int cx = 0; cx < cw; ++cx) {
+            double sum = 0;
+            footprint(cy, by, h, [&](int y, double weight) { sum += weight * rows[std::size_t(std::clamp(y, 0, h - 1)) * std::size_t(cw) + std::size_t(cx)]; });
+            cells[std::size_t(cy) * std::size_t(cw) + std::size_t(cx)] = float(sum) * sinTheta;
+        }
+    }
+    distribution = Distribution2D(cells.data(), std::size_t(cw), std::size_t(ch));
+}
+
+std::string EnvironmentMap::warning(const std::string& file) const {
+    std::string out;
+    const auto values = [](std::size_t n) { return std::to_string(n) + (n == 1 ? " texel value is " : " texel values are "); };
+    if (nonFiniteTexels > 0) out += file + ": " + values(nonFiniteTexels) + "NaN or infinite; read as 0";
+    if (mostNegative < -0.01f) {
+        char lowest[32];
+        std::snprintf(lowest, sizeof lowest, "%g", double(mostNegative));
+        out += (out.empty() ? "" : "; ") + file + ": " + values(negativeTexels) + "negative (down to " + lowest + "); read as 0";
+    }
+    return out;
+}
+
+float EnvironmentMap::pdf(glm::vec2 uv) const {
+    const float sinTheta = std::sin(uv.y * kPi);
+    return sinTheta > 0 ? distribution.pdf(uv) / (2 * kPi * kPi * sinTheta) : 0;
+}
+
+std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const scene::SceneDesc& scene) {
+    const auto* kind = std::get_if<environments::Map>(&scene.environment.kind);
+    if (!kind) return nullptr;
+    io::FloatImage file = io::readFloatRgb(kind->file);
+    return std::make_shared<const EnvironmentMap>(environments::LatLongImage{file.width, file.height, std::move(file.rgb)});
 }
 
 bool LightSet::ObjectEmitter::sample(const glm::vec3& p, const glm::vec3& /*n*/, glm::vec2 u, float select, LightSample& out) const {

@@ -40,7 +40,8 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       spp_(settings.spp > 0 ? settings.spp : scene.render.spp),
       seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
       device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
-      renderScene_(std::make_unique<RenderScene>(scene, device_)) {}
+      renderScene_(std::make_unique<RenderScene>(scene, device_)),
+      environmentMap_(loadEnvironmentMap(scene)) {}
 
 Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress, const StopCheck& stop) {
     // Evaluate the animation and bring Embree to this frame
@@ -50,7 +51,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     stats.update = renderScene_->update(frame);
 
     start = std::chrono::steady_clock::now();
-    const LightSet lights(frame, *renderScene_);
+    const LightSet lights(frame, *renderScene_, environmentMap_.get());
     const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces);
     const PinholeCamera camera(frame.camera, width_, height_);
     const scene::PixelFilter filter = scene_.render.filter;

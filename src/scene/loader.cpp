@@ -190,11 +190,49 @@ LightDesc readLight(const Loader& L, const Node& node, const std::string& path, 
     return light;
 }
 
+/// A map environment's fixed settings: its image file (which must be there; the render layer reads it),
+/// what the camera sees behind the scene, and how the map is sampled.
+void readMapSettings(const Loader& L, MapReader& map, environments::Map& kind) {
+    const Node& fileNode = map.require("file");
+    const std::string filePath = map.path("file");
+    const std::string file = text(L, fileNode, filePath);
+    if (file.empty()) L.fail(fileNode, filePath, "expected an image file, got an empty string");
+    kind.file = L.resolve(file);
+    std::error_code ec;
+    const auto missing = [&](const std::string& why) {
+        std::ostringstream out;
+        out << L.name() << ':' << fileNode.line << ':' << fileNode.column << ": " << filePath << ": " << kind.file << ": " << why;
+        throw Error(ErrorKind::MissingInput, out.str());
+    };
+    if (!fs::exists(kind.file, ec)) missing("no such file");
+    if (!fs::is_regular_file(kind.file, ec)) missing("not a file");
+    if (!std::ifstream(kind.file, std::ios::binary)) missing("cannot be read");
+    if (const Node* n = map.get("background")) {
+        // true: the map itself; false: black; or a colour (animatable)
+        const bool word = n->kind == Kind::Scalar && n->plain && !n->text.empty() && std::isalpha(static_cast<unsigned char>(n->text[0]));
+        if (word) {
+            kind.backgroundIsMap = boolean(L, *n, map.path("background"));
+        } else {
+            kind.backgroundIsMap = false;
+            kind.backgroundColor = colorChannel(L, *n, map.path("background"));
+        }
+    }
+    if (const Node* n = map.get("sampling"))
+        kind.sampling = choice<environments::MapSampling>(L, *n, map.path("sampling"), "sampling",
+                                                          {{"importance", environments::MapSampling::Importance},
+                                                           {"uniform", environments::MapSampling::Uniform}});
+}
+
 EnvironmentDesc readEnvironment(const Loader& L, const Node& node) {
     MapReader map(L, node, "environment");
     EnvironmentDesc env;
     if (const Node* n = map.get("type")) env.kind = kindOf<environments::EnvironmentKinds::Desc>(L, *n, map.path("type"), "environment type");
-    std::visit([&](auto& kind) { readParams(L, map, kind); }, env.kind);
+    std::visit(
+        [&](auto& kind) {
+            readParams(L, map, kind);
+            if constexpr (std::is_same_v<std::decay_t<decltype(kind)>, environments::Map>) readMapSettings(L, map, kind);
+        },
+        env.kind);
     map.finish();
     return env;
 }

@@ -2,27 +2,16 @@
 # camera 1 m above it, lit by one light 2 m above its centre pointing down: point, spot, sun and area in
 # turn, each written as linear EXR to OUTDIR/cycles_KIND.exr.
 # Run: blender -b --factory-startup -noaudio --python blender_units.py -- OUTDIR SIZE SPP POWER SUN_STRENGTH AREA_SIZE
-import bpy, sys, math
+import bpy, sys, math, os
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from blender_common import cycles_scene
 argv = sys.argv[sys.argv.index("--") + 1:]
 out, size, spp = argv[0], int(argv[1]), int(argv[2])
 power, sun_strength, area_size = float(argv[3]), float(argv[4]), float(argv[5])
-bpy.ops.wm.read_factory_settings(use_empty=True)
-sc = bpy.context.scene
-sc.render.engine = 'CYCLES'
-sc.cycles.device = 'CPU'
-sc.cycles.samples = spp
-sc.cycles.use_adaptive_sampling = False
-sc.cycles.use_denoising = False
+sc = cycles_scene(size, size, spp)
 sc.cycles.max_bounces = 1
 sc.render.threads_mode = 'FIXED'
 sc.render.threads = 1
-sc.render.resolution_x = sc.render.resolution_y = size
-sc.render.resolution_percentage = 100
-sc.render.image_settings.file_format = 'OPEN_EXR'
-sc.render.image_settings.color_depth = '32'
-sc.view_settings.view_transform = 'Standard'
-sc.view_settings.exposure = 0.0
-sc.view_settings.gamma = 1.0
 world = bpy.data.worlds.new("black")           # no light but the one under test
 world.use_nodes = True
 world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0

@@ -8,12 +8,8 @@
 # Usage: blender_units.sh KEYRAY OUTDIR
 set -euo pipefail
 keyray=$1 out=$2
-if ! command -v blender >/dev/null 2>&1; then
-  echo "SKIP: blender is not on PATH (Debian: apt-get install blender); the Cycles comparison needs it"
-  exit 77
-fi
-command -v oiiotool >/dev/null || { echo "FAIL: oiiotool (OpenImageIO tools) is not on PATH"; exit 1; }
 here=$(cd "$(dirname "$0")" && pwd)
+source "$here/blender_common.sh"
 rm -rf "$out"
 mkdir -p "$out"
 size=32 spp=32

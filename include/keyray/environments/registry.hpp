@@ -6,9 +6,10 @@
 
 #include <keyray/environments/constant.hpp>
 #include <keyray/environments/gradient.hpp>
+#include <keyray/environments/map.hpp>
 
 namespace keyray::environments {
 
-using EnvironmentKinds = scene::Kinds<Constant, Gradient>;
+using EnvironmentKinds = scene::Kinds<Constant, Gradient, Map>;
 
 }  // namespace keyray::environments

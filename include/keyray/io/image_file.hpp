@@ -37,6 +37,18 @@ struct ExistingImage {
     std::string attribute;  ///< Image: the value of the requested string attribute, or empty
 };
 
+/// An image's first three channels as linear float RGB, row by row from the top (a one-channel image
+/// read as grey).
+struct FloatImage {
+    int width = 0, height = 0;
+    std::vector<float> rgb;  ///< width x height x 3
+};
+
+/// Reads \p path as linear float RGB: float and half images as stored, 8- and 16-bit ones (PNG, JPEG)
+/// decoded from sRGB unless the file says it is linear. Throws keyray::Error: MissingInput when the file
+/// is missing or cannot be opened or decoded.
+FloatImage readFloatRgb(const std::string& path);
+
 /// Looks at \p path without following a symbolic link; with \p decode, reads every pixel so that a
 /// truncated file counts as Unreadable. Returns the string attribute \p attribute of a readable image.
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode = true);

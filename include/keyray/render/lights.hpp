@@ -5,12 +5,15 @@
 /// environment. With up to kSampleAllLimit lights every light is sampled at each shading point (one
 /// shadow ray each); with more, one light is chosen uniformly.
 
+#include <keyray/core/distribution.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/render/sampling.hpp>
 #include <keyray/scene/snapshot.hpp>
 
 #include <algorithm>
+#include <memory>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -29,9 +32,37 @@ struct KindEmitters<scene::Kinds<K...>> {
 };
 }  // namespace detail
 
+/// A map environment's texels and the distribution that importance-samples them, made once per scene;
+/// a frame's rotation only turns directions. The distribution is piecewise constant over (u, v) cells of
+/// at most kMaxDistributionWidth x kMaxDistributionWidth / 2 (one per texel for maps up to 2048 x 1024,
+/// else blocks of texels), each weighted by the mean of the bilinear lookup's luminance over the cell
+/// (its texels and, weighted 1/8 per axis, the ones around it: never 0 where the lookup is not) and by
+/// sin(theta) at its centre (the solid angle a cell covers).
+struct EnvironmentMap {
+    static constexpr int kMaxDistributionWidth = 2048;
+    environments::LatLongImage image;
+    Distribution2D distribution;
+    std::size_t nonFiniteTexels = 0;  ///< NaN or infinite values, read as 0
+    std::size_t negativeTexels = 0;   ///< negative values, read as 0
+    float mostNegative = 0;           ///< the lowest of them
+    /// A warning for the user when the image had values that are not radiance (NaN, infinite, or negative
+    /// beyond the -0.01 that compressed HDR images commonly ring to); empty otherwise.
+    std::string warning(const std::string& file) const;
+
+    /// Builds the distribution of \p image; values that are not radiance are set to 0 and counted.
+    explicit EnvironmentMap(environments::LatLongImage image);
+    /// Solid-angle density of sampling unrotated map direction with map coordinates \p uv.
+    float pdf(glm::vec2 uv) const;
+};
+
+/// The map of \p scene's environment, read through io, or null when the environment is not a map.
+/// Throws keyray::Error (MissingInput) when the image cannot be read.
+std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const scene::SceneDesc& scene);
+
 class LightSet {
 public:
-    LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene);
+    /// \p map: the environment's texels when it is a map (loadEnvironmentMap, once per scene).
+    LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const EnvironmentMap* map = nullptr);
 
     static constexpr std::size_t kSampleAllLimit = 8;
 
@@ -49,6 +80,9 @@ public:
     float pdfHit(const glm::vec3& p, const SurfaceHit& hit) const;
     /// Environment radiance arriving along -direction... i.e. seen looking along direction.
     glm::vec3 environment(const glm::vec3& direction) const;
+    /// What a camera ray that leaves the scene sees: the environment, or the colour a map environment
+    /// puts behind the scene instead (`background`).
+    glm::vec3 background(const glm::vec3& direction) const;
     /// Density (selection included) of sampling the environment along direction from a point with normal n.
     float pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const;
     /// True when the instance emits (an area light or an emissive object).
@@ -66,9 +100,14 @@ private:
         glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const;
         float pdfHit(const glm::vec3& p, const EmitterHit& hit, float select) const;
     };
-    /// The environment, sampled by the cosine about the shading normal.
+    /// The environment: a map by its distribution (or uniformly over the sphere when it asks), the other
+    /// kinds by the cosine about the shading normal.
     struct EnvironmentEmitter {
         scene::EnvironmentState environment;
+        const EnvironmentMap* map = nullptr;
+        glm::vec3 radiance(const glm::vec3& direction) const;
+        /// Solid-angle density of sample() choosing direction from a point with normal n.
+        float pdf(const glm::vec3& direction, const glm::vec3& n, float select) const;
         bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
         glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
         float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
@@ -84,7 +123,7 @@ private:
     const RenderScene& scene_;
     std::vector<Entry> lights_;
     std::vector<int> emitterOf_;  // per instance: index into lights_, or -1
-    scene::EnvironmentState environment_;
+    EnvironmentEmitter environment_;
     bool hasEnvironment_ = false;
 };
 

@@ -48,6 +48,8 @@ public:
     int height() const { return height_; }
     int spp() const { return spp_; }
     const RenderScene& renderScene() const { return *renderScene_; }
+    /// The environment map's texels and distribution (read once), or null when the environment is no map.
+    const EnvironmentMap* environmentMap() const { return environmentMap_.get(); }
 
     /// Renders frame \p frame (frame numbers as in the scene; fractional allowed). When \p stop returns
     /// true the remaining tiles are left out and \p stats.stopped is set.
@@ -60,6 +62,7 @@ private:
     std::uint64_t seed_;
     EmbreeDevice device_;  // after settings_: built from its ISA
     std::unique_ptr<RenderScene> renderScene_;
+    std::shared_ptr<const EnvironmentMap> environmentMap_;
 };
 
 }  // namespace keyray::render
