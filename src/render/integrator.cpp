@@ -46,8 +46,10 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         (depth == 0 ? counts.camera : counts.bounce) += 1;
 
         if (!found) {
-            const glm::vec3 env = depth == 0 ? lights_.background(direction) : lights_.environment(direction);
-            const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfEnvironment(direction, previousNormal));
+            float weight = 1;
+            const glm::vec3 env = depth == 0      ? lights_.background(direction)
+                                  : specularBounce ? lights_.environment(direction)
+                                                   : lights_.environmentWeighted(direction, bsdfPdf, previousNormal, weight);
             result += throughput * env * weight;
             break;
         }

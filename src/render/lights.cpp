@@ -73,7 +73,15 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
         lights_.push_back(Entry{std::move(*emitter), int(i)});
     }
     hasEnvironment_ = std::visit([](const auto& state) { return state.emits(); }, environment_.environment);
+    if (const auto* sky = std::get_if<environments::Sky::State>(&frame.environment); sky && hasEnvironment_) {
+        // The sky by its table, for this frame's sun; the sun, when it shows, as a light of its own
+        skyTable_ = std::make_unique<EnvironmentMap>(skyTable(*sky));
+        environment_.map = skyTable_.get();
+        if (glm::dot(sky->sunRadiance, glm::vec3(1)) > 0 && sky->sun.y > -std::sin(environments::Sky::kSunRadius))
+            sun_ = SunEmitter{sky->sun, sky->sunRadiance, sky->cosSunRadius, sky->sunCone};
+    }
     if (hasEnvironment_) lights_.push_back(Entry{environment_, -1});
+    if (sun_) lights_.push_back(Entry{*sun_, -1});
 }
 
 glm::vec3 LightSet::environment(const glm::vec3& d) const { return environment_.radiance(d); }
@@ -85,7 +93,20 @@ glm::vec3 LightSet::background(const glm::vec3& d) const {
 }
 
 float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const {
-    return hasEnvironment_ ? environment_.pdf(direction, n, selection()) : 0;
+    if (!hasEnvironment_) return 0;
+    return environment_.pdf(direction, n, selection()) + (sun_ ? sun_->pdf(direction, selection()) : 0);
+}
+
+glm::vec3 LightSet::environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const {
+    weight = 1;
+    if (!hasEnvironment_) return environment_.radiance(direction);  // nothing to weigh against
+    if (!std::holds_alternative<environments::Sky::State>(environment_.environment)) {
+        weight = powerHeuristic(bsdfPdf, pdfEnvironment(direction, n));
+        return environment_.radiance(direction);
+    }
+    glm::vec3 l = environment_.sampledRadiance(direction) * powerHeuristic(bsdfPdf, environment_.pdf(direction, n, selection()));
+    if (sun_ && sun_->contains(direction) && direction.y >= 0) l += sun_->radiance * powerHeuristic(bsdfPdf, sun_->pdf(direction, selection()));
+    return l;
 }
 
 bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
@@ -121,6 +142,7 @@ glm::vec3 LightSet::EnvironmentEmitter::radiance(const glm::vec3& d) const {
 }
 
 float LightSet::EnvironmentEmitter::pdf(const glm::vec3& direction, const glm::vec3& n, float select) const {
+    if (std::holds_alternative<environments::Sky::State>(environment)) return select * map->pdf(environments::latLongOf(direction));
     if (const auto* state = std::get_if<environments::Map::State>(&environment)) {
         if (state->sampling == environments::MapSampling::Uniform) return select / (4 * kPi);
         return select * map->pdf(state->uvOf(direction));
@@ -130,7 +152,12 @@ float LightSet::EnvironmentEmitter::pdf(const glm::vec3& direction, const glm::v
 
 bool LightSet::EnvironmentEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const {
     const auto* state = std::get_if<environments::Map::State>(&environment);
-    if (state && state->sampling == environments::MapSampling::Importance) {
+    if (std::holds_alternative<environments::Sky::State>(environment)) {
+        float pdfUv, sinTheta;
+        out.wi = environments::directionOfLatLong(map->distribution.sample(u, pdfUv), sinTheta);
+        if (!(sinTheta > 0)) return false;
+        out.pdf = select * pdfUv / (2 * kPi * kPi * sinTheta);
+    } else if (state && state->sampling == environments::MapSampling::Importance) {
         float pdfUv, sinTheta;
         const glm::vec2 uv = map->distribution.sample(u, pdfUv);
         out.wi = state->directionOf(uv, sinTheta);
@@ -145,9 +172,24 @@ bool LightSet::EnvironmentEmitter::sample(const glm::vec3& /*p*/, const glm::vec
         out.pdf = std::max(0.0f, glm::dot(out.wi, n)) / kPi * select;
     }
     out.distance = kInfinity;
-    out.radiance = radiance(out.wi);
+    out.radiance = sampledRadiance(out.wi);
     out.delta = false;
     return out.pdf > 0 && std::isfinite(out.pdf);
+}
+
+glm::vec3 LightSet::EnvironmentEmitter::sampledRadiance(const glm::vec3& d) const {
+    if (const auto* sky = std::get_if<environments::Sky::State>(&environment)) return sky->skyRadiance(d);
+    return radiance(d);
+}
+
+bool LightSet::SunEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& /*n*/, glm::vec2 u, float select, LightSample& out) const {
+    out.wi = glm::normalize(Frame(glm::vec3(direction)).toWorld(uniformCone(u, cone)));
+    out.distance = kInfinity;
+    // A direction the cone's float rounding puts just outside it, or below the horizon, brings nothing
+    out.radiance = contains(out.wi) && out.wi.y >= 0 ? radiance : glm::vec3(0);
+    out.pdf = select / (2 * kPi * cone);
+    out.delta = false;
+    return out.radiance != glm::vec3(0);
 }
 
 // --- Environment maps ---
@@ -214,6 +256,19 @@ std::string EnvironmentMap::warning(const std::string& file) const {
 float EnvironmentMap::pdf(glm::vec2 uv) const {
     const float sinTheta = std::sin(uv.y * kPi);
     return sinTheta > 0 ? distribution.pdf(uv) / (2 * kPi * kPi * sinTheta) : 0;
+}
+
+EnvironmentMap skyTable(const environments::Sky::State& sky) {
+    environments::LatLongImage table{kSkyTableWidth, kSkyTableWidth / 2, {}};
+    table.rgb.reserve(std::size_t(table.width) * std::size_t(table.height) * 3);
+    for (int y = 0; y < table.height; ++y)
+        for (int x = 0; x < table.width; ++x) {
+            float sinTheta;
+            const glm::vec3 d = environments::directionOfLatLong({(float(x) + 0.5f) / float(table.width), (float(y) + 0.5f) / float(table.height)}, sinTheta);
+            const glm::vec3 l = sky.skyRadiance(d);
+            table.rgb.insert(table.rgb.end(), {l.x, l.y, l.z});
+        }
+    return EnvironmentMap(std::move(table));
 }
 
 std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const scene::SceneDesc& scene) {

@@ -1,7 +1,8 @@
 // The map environment: its lookup convention, its sampling against its density (pdf consistency and a
 // chi-squared test, on a small synthetic map and on scenes/hdri/sunset.exr), a furnace (a white diffuse
 // sphere inside a constant map renders that constant), the background setting, and texels that are not
-// radiance.
+// radiance. The sky: Preetham's zenith, the sun's colour and strength, the sampling of its table
+// (chi-squared) and of its sun, and a white floor that reflects the sky's irradiance.
 
 #include <keyray/io/image_file.hpp>
 #include <keyray/render/lights.hpp>
@@ -350,6 +351,143 @@ TEST(EnvironmentMapCommand, RenderWarnsOnceAboutTexelsThatAreNotRadiance) {
     EXPECT_EQ(r.err.find("keyray: warning:", r.err.find("keyray: warning:") + 1), std::string::npos) << "warned twice:\n" << r.err;
     const auto frame = io::readFloatRgb(folder.file("f_1.exr"));
     for (float v : frame.rgb) EXPECT_TRUE(std::isfinite(v));
+}
+
+// --- The sky ---
+
+scene::SceneDesc skyScene(glm::dvec3 sun, double turbidity = 3, double sunIntensity = 1) {
+    scene::SceneDesc s;
+    environments::Sky sky;
+    sky.sunDirection = scene::Vec3Channel(sun);
+    sky.turbidity = scene::ScalarChannel(turbidity);
+    sky.sunIntensity = scene::ScalarChannel(sunIntensity);
+    s.environment.kind = sky;
+    return s;
+}
+
+environments::Sky::State skyState(glm::dvec3 sun, double turbidity = 3) {
+    return std::get<environments::Sky::State>(scene::evaluate(skyScene(sun, turbidity), 1).environment);
+}
+
+double luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+TEST(Sky, ZenithLuminanceIsPreethamsFormula) {
+    // Sun at the zenith, turbidity 2: chi = (4/9 - 2/120) pi, Y_z = (4.0453 T - 4.9710) tan chi - 0.2155 T
+    // + 2.4192 = 15.5 kcd/m^2 (Preetham et al. 1999, appendix)
+    const environments::Sky::State s = skyState({0, 1, 0}, 2);
+    const double chi = (4.0 / 9 - 2.0 / 120) * kPiD;
+    const double expected = (4.0453 * 2 - 4.9710) * std::tan(chi) - 0.2155 * 2 + 2.4192;
+    EXPECT_NEAR(expected, 15.50, 0.01);
+    EXPECT_NEAR(luminance(glm::dvec3(s.skyRadiance({0, 1, 0}))) / environments::Sky::kScale, expected, 1e-3 * expected);
+}
+
+TEST(Sky, SunsetIsRedderAndDimmerThanNoonAndNightIsDark) {
+    const environments::Sky::State noon = skyState({0.2, 1, 0.3}), sunset = skyState({1, 0.02, 0.3}), night = skyState({1, -0.2, 0.3});
+    EXPECT_GT(sunset.sunRadiance.x / sunset.sunRadiance.z, 3 * noon.sunRadiance.x / noon.sunRadiance.z);
+    EXPECT_LT(luminance(glm::dvec3(sunset.sunRadiance)), 0.2 * luminance(glm::dvec3(noon.sunRadiance)));
+    // The noon sun: 1.6e6 kcd/m^2 outside the atmosphere, 70-90 % of it through a clear one
+    EXPECT_NEAR(luminance(glm::dvec3(noon.sunRadiance)) / (environments::Sky::kScale * environments::Sky::kSunLuminance), 0.8, 0.1);
+    EXPECT_FALSE(night.emits());
+    EXPECT_EQ(night.radiance({0, 1, 0}), glm::vec3(0));
+    // The ground below the horizon is lit: albedo 0.3 of the sky's and sun's irradiance
+    EXPECT_GT(luminance(glm::dvec3(noon.radiance({0.1f, -0.9f, 0.2f}))), 0.05);
+}
+
+class SkySampling : public ::testing::TestWithParam<glm::dvec3> {};
+
+TEST_P(SkySampling, Chi2SampledDirectionsMatchPdf) {
+    // The sky's table alone (no sun disc: sun_intensity 0), against its density, over the whole sphere
+    EmbreeDevice device;
+    const scene::SceneDesc desc = skyScene(GetParam(), 4, 0);
+    RenderScene scene(desc, device);
+    const scene::FrameSnapshot frame = scene::evaluate(desc, 1);
+    const LightSet lights(frame, scene);
+    ASSERT_EQ(lights.size(), 1u);
+    constexpr int kCellsX = 32, kCellsY = 16, kSamples = 400000, kFine = 8;
+    std::vector<double> expected(kCellsX * kCellsY, 0), observed(kCellsX * kCellsY, 0);
+    // The density is piecewise constant over the table's 256 x 128 cells (times 1 / sin theta): the
+    // midpoint rule over them is exact
+    const int w = kCellsX * kFine, h = kCellsY * kFine;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double theta = (y + 0.5) / h * kPiD, phi = (x + 0.5) / w * 2 * kPiD - kPiD;
+            expected[std::size_t(y / kFine) * kCellsX + std::size_t(x / kFine)] +=
+                double(lights.pdfEnvironment(glm::vec3(directionAt(theta, phi)), {0, 1, 0})) * std::sin(theta) * (kPiD / h) * (2 * kPiD / w) * kSamples;
+        }
+    Rng rng(17, 0, 0, 0);
+    int mismatched = 0;
+    for (int i = 0; i < kSamples; ++i) {
+        LightSample s;
+        if (!lights.sample(0, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        if (std::fabs(lights.pdfEnvironment(s.wi, {0, 1, 0}) - s.pdf) > 1e-3f * s.pdf) ++mismatched;
+        const double theta = std::acos(std::clamp(double(s.wi.y), -1.0, 1.0)), phi = std::atan2(double(s.wi.z), double(s.wi.x));
+        observed[std::size_t(std::min(kCellsY - 1, int(theta / kPiD * kCellsY))) * kCellsX +
+                 std::size_t(std::min(kCellsX - 1, int((phi + kPiD) / (2 * kPiD) * kCellsX)))] += 1;
+    }
+    EXPECT_LE(mismatched, kSamples / 2000);
+    EXPECT_TRUE(chi2Test(observed, expected, kSamples, 0.01, [&](std::size_t cell) {
+        return "cell " + std::to_string(cell % kCellsX) + ", " + std::to_string(cell / kCellsX);
+    }));
+}
+
+INSTANTIATE_TEST_SUITE_P(Suns, SkySampling, ::testing::Values(glm::dvec3(0.2, 1, 0.3), glm::dvec3(1, 0.1, -0.4)));
+
+TEST(SkySampling, TheSunIsALightOfItsOwnSampledInItsCone) {
+    EmbreeDevice device;
+    const glm::dvec3 sunDirection = glm::normalize(glm::dvec3(0.5, 0.6, -0.4));
+    const scene::SceneDesc desc = skyScene(sunDirection);
+    RenderScene scene(desc, device);
+    const scene::FrameSnapshot frame = scene::evaluate(desc, 1);
+    const LightSet lights(frame, scene);
+    ASSERT_EQ(lights.size(), 2u);  // the sky, then its sun
+    const auto& sky = std::get<environments::Sky::State>(frame.environment);
+    const double coneSolidAngle = 2 * kPiD * (1 - std::cos(environments::Sky::kSunRadius));
+    Rng rng(19, 0, 0, 0);
+    int inside = 0;
+    for (int i = 0; i < 2000; ++i) {
+        LightSample s;
+        if (!lights.sample(1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        ++inside;
+        EXPECT_GE(glm::dot(glm::dvec3(s.wi), sunDirection), std::cos(environments::Sky::kSunRadius) - 1e-7);
+        EXPECT_NEAR(s.pdf * coneSolidAngle, 1.0, 1e-3);
+        EXPECT_EQ(s.radiance, sky.sunRadiance);
+        // Seen along the sample, the environment is the sky plus the sun
+        const glm::vec3 seen = lights.environment(s.wi), skyAlone = sky.skyRadiance(s.wi);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(seen[k], skyAlone[k] + sky.sunRadiance[k], 1e-3f * seen[k]);
+    }
+    EXPECT_GT(inside, 1990);  // float rounding may put a direction just outside the cone
+}
+
+TEST(SkyFurnace, AWhiteFloorUnderTheSkyReflectsItsIrradiance) {
+    // A white Lambertian floor seen from above: every pixel is E / pi, the sky's and sun's horizontal
+    // irradiance, which the sky also computes (by quadrature) for its ground: ground radiance with
+    // albedo 1. Sampling, MIS between sky, sun and BSDF, and the quadrature must agree
+    for (const glm::dvec3 sun : {glm::dvec3(0.3, 1, 0.2), glm::dvec3(1, 0.3, 0.4)}) {
+        scene::SceneDesc s = skyScene(sun);
+        std::get<environments::Sky>(s.environment.kind).ground = scene::ColorChannel(glm::dvec3(1));
+        s.render.width = s.render.height = 9;
+        s.render.spp = 256;
+        s.render.maxBounces = 0;
+        s.camera.position = scene::Vec3Channel(glm::dvec3(0, 1, 0));
+        s.camera.lookAt = scene::Vec3Channel(glm::dvec3(0, 0, 0));
+        s.camera.up = scene::Vec3Channel(glm::dvec3(0, 0, 1));
+        s.camera.fov = scene::ScalarChannel(10.0);
+        scene::ObjectDesc floor;
+        shapes::Plane plane;
+        floor.shape.kind = plane;
+        materials::Diffuse white;
+        white.color = scene::ColorChannel(glm::dvec3(1));
+        floor.material.kind = white;
+        s.objects.push_back(floor);
+        Renderer renderer(s, {});
+        FrameStats stats;
+        const Film film = renderer.render(1, stats);
+        glm::dvec3 mean(0);
+        for (int y = 0; y < 9; ++y)
+            for (int x = 0; x < 9; ++x) mean += glm::dvec3(film.at(x, y).radiance / film.at(x, y).samples) / 81.0;
+        const glm::vec3 expected = std::get<environments::Sky::State>(scene::evaluate(s, 1).environment).groundRadiance;
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean[k] / double(expected[k]), 1.0, 0.02) << "channel " << k << " sun " << sun.x << ", " << sun.y;
+    }
 }
 
 }  // namespace

@@ -7,9 +7,10 @@
 #include <keyray/environments/constant.hpp>
 #include <keyray/environments/gradient.hpp>
 #include <keyray/environments/map.hpp>
+#include <keyray/environments/sky.hpp>
 
 namespace keyray::environments {
 
-using EnvironmentKinds = scene::Kinds<Constant, Gradient, Map>;
+using EnvironmentKinds = scene::Kinds<Constant, Gradient, Map, Sky>;
 
 }  // namespace keyray::environments

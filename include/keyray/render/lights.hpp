@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -55,6 +56,12 @@ struct EnvironmentMap {
     float pdf(glm::vec2 uv) const;
 };
 
+/// The sky of one frame (without its sun) tabulated as a map of kSkyTableWidth x kSkyTableWidth / 2
+/// texels, the radiance at each texel's centre: the sky is sampled by its distribution (and looked up
+/// analytically).
+constexpr int kSkyTableWidth = 256;
+EnvironmentMap skyTable(const environments::Sky::State& sky);
+
 /// The map of \p scene's environment, read through io, or null when the environment is not a map.
 /// Throws keyray::Error (MissingInput) when the image cannot be read.
 std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const scene::SceneDesc& scene);
@@ -83,8 +90,14 @@ public:
     /// What a camera ray that leaves the scene sees: the environment, or the colour a map environment
     /// puts behind the scene instead (`background`).
     glm::vec3 background(const glm::vec3& direction) const;
-    /// Density (selection included) of sampling the environment along direction from a point with normal n.
+    /// Density (selection included) of sampling the environment along direction from a point with normal n
+    /// (a sky's sun and sky together).
     float pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const;
+    /// What a BSDF-sampled ray (density \p bsdfPdf, from a point with normal n) that leaves the scene
+    /// brings, weighted against light sampling by the power heuristic: the radiance, and in \p weight
+    /// its weight; or, for a sky, whose sun and sky are sampled apart, each part weighted against its own
+    /// density (and \p weight 1).
+    glm::vec3 environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const;
     /// True when the instance emits (an area light or an emissive object).
     bool isEmitter(unsigned instance) const { return emitterOf_[instance] >= 0; }
 
@@ -100,19 +113,35 @@ private:
         glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const;
         float pdfHit(const glm::vec3& p, const EmitterHit& hit, float select) const;
     };
-    /// The environment: a map by its distribution (or uniformly over the sphere when it asks), the other
-    /// kinds by the cosine about the shading normal.
+    /// The environment: a map by its distribution (or uniformly over the sphere when it asks); a sky
+    /// (without its sun, a light of its own: SunEmitter) by a distribution tabulated for the frame; the
+    /// other kinds by the cosine about the shading normal.
     struct EnvironmentEmitter {
         scene::EnvironmentState environment;
-        const EnvironmentMap* map = nullptr;
+        const EnvironmentMap* map = nullptr;  ///< a map's texels, or the sky's table
+        /// All the environment sends along direction (a sky's sun included).
         glm::vec3 radiance(const glm::vec3& direction) const;
+        /// What this emitter samples: all of it, or a sky without its sun.
+        glm::vec3 sampledRadiance(const glm::vec3& direction) const;
         /// Solid-angle density of sample() choosing direction from a point with normal n.
         float pdf(const glm::vec3& direction, const glm::vec3& n, float select) const;
         bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
         glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
         float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
     };
-    using Emitter = detail::KindEmitters<lights::LightKinds>::With<lights::SphereEmitter, ObjectEmitter, EnvironmentEmitter>;
+    /// A sky's sun disc, sampled uniformly in its cone.
+    struct SunEmitter {
+        glm::dvec3 direction{0, 1, 0};
+        glm::vec3 radiance{0};
+        double cosRadius = 1;
+        float cone = 0;  ///< 1 - cosRadius
+        bool contains(const glm::vec3& d) const { return glm::dot(glm::dvec3(d), direction) >= cosRadius; }
+        float pdf(const glm::vec3& d, float select) const { return contains(d) ? select / (2 * kPi * cone) : 0; }
+        bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
+        glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
+        float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
+    };
+    using Emitter = detail::KindEmitters<lights::LightKinds>::With<lights::SphereEmitter, ObjectEmitter, EnvironmentEmitter, SunEmitter>;
     struct Entry {
         Emitter emitter;
         int instance = -1;
@@ -124,6 +153,8 @@ private:
     std::vector<Entry> lights_;
     std::vector<int> emitterOf_;  // per instance: index into lights_, or -1
     EnvironmentEmitter environment_;
+    std::unique_ptr<EnvironmentMap> skyTable_;  ///< a sky's radiance tabulated for this frame, for sampling
+    std::optional<SunEmitter> sun_;             ///< a sky's sun, when it shows
     bool hasEnvironment_ = false;
 };
 
