@@ -28,7 +28,7 @@ struct VideoCommandOptions {
 };
 
 struct TurntableCommandOptions {
-    std::string model, output = "output/turntable.mp4", resolution = "1280x720", sceneOut, up;
+    std::string model, output = "output/turntable.mp4", resolution = "1280x720", sceneOut, up, hdri;
     double seconds = 4, fps = 30;
     int spp = 32;
     bool quiet = false;
@@ -98,6 +98,9 @@ Command addTurntable(CLI::App& app) {
                         "(default: z for .bpt, y for .obj)")
         ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
     command->add_option("--scene-out", o->sceneOut, "Also write the generated scene here, for editing");
+    command->add_option("--hdri", o->hdri,
+                        "Light the model by this equirectangular HDR map (.exr, .hdr; e.g. scenes/hdri/studio.exr), seen behind "
+                        "it, instead of the built-in studio");
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
                 // Everything that can fail before the frames are rendered fails first
@@ -113,6 +116,10 @@ Command addTurntable(CLI::App& app) {
                 t.height = size.height;
                 t.spp = o->spp;
                 t.up = o->up;
+                if (!o->hdri.empty()) {
+                    if (!fs::is_regular_file(o->hdri)) throw Error(ErrorKind::MissingInput, "--hdri: " + o->hdri + ": no such file");
+                    t.hdri = fs::absolute(o->hdri).lexically_normal().string();
+                }
                 const scene::TurntableModel model = scene::readTurntableModel(t);
                 // The frames go to a folder named for the settings: turntables of other settings never mix
                 const fs::path folder = fs::absolute(video.parent_path() / (video.stem().string() + "_frames") / scene::turntableFolderName(t, model));

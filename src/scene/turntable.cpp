@@ -118,6 +118,9 @@ std::string turntableFolderName(const TurntableOptions& o, const TurntableModel&
     settings << "v" << kGeneratorVersion << "|" << std::filesystem::absolute(o.model).lexically_normal().string() << "|" << size << "|"
              << modified << "|" << o.width << "x" << o.height << "|" << num(o.fps) << "|" << num(o.seconds) << "|" << o.spp << "|"
              << model.up << "|" << o.tessellation;
+    if (!o.hdri.empty())
+        settings << "|" << o.hdri << "|" << std::filesystem::file_size(o.hdri, ec) << "|"
+                 << std::filesystem::last_write_time(o.hdri, ec).time_since_epoch().count();
     char hash[17];
     std::snprintf(hash, sizeof hash, "%08llx", static_cast<unsigned long long>(fnv1a(settings.str()) >> 32));
     return std::filesystem::path(o.model).stem().string() + "_" + std::to_string(o.width) + "x" + std::to_string(o.height) + "_" +
@@ -170,16 +173,21 @@ std::string turntableScene(const TurntableOptions& o, const TurntableModel& mode
       << "keyray: 1\n"
       << "render: {resolution: [" << o.width << ", " << o.height << "], frames: [1, " << frames << "], fps: " << num(o.fps)
       << ", spp: " << o.spp << ", max_bounces: 4, seed: 0, loop: true,\n         output: \"" << o.output << "\"}\n"
-      << "camera: {position: " << vec(camera) << ", look_at: " << vec(centre) << ", fov: " << num(fov) << "}\n"
-      << "environment: {type: gradient, top: [0.55, 0.6, 0.7], bottom: [0.12, 0.11, 0.1], intensity: 0.35}\n"
-      << "lights:\n"
-      << "  - {name: key, type: quad, position: " << vec(around(-40, 40, 3)) << ", size: [" << num(1.2 * radius) << ", " << num(1.2 * radius)
-      << "], target: " << vec(centre) << ", intensity: 9}\n"
-      << "  - {name: fill, type: quad, position: " << vec(around(50, 20, 3)) << ", size: [" << num(1.6 * radius) << ", " << num(1.6 * radius)
-      << "], target: " << vec(centre) << ", color: [0.85, 0.9, 1], intensity: 2.5}\n"
-      << "  - {name: rim, type: quad, position: " << vec(around(170, 35, 3)) << ", size: [" << num(0.8 * radius) << ", " << num(0.8 * radius)
-      << "], target: " << vec(centre) << ", intensity: 10}\n"
-      << "materials:\n"
+      << "camera: {position: " << vec(camera) << ", look_at: " << vec(centre) << ", fov: " << num(fov) << "}\n";
+    if (!o.hdri.empty()) {
+        // Image-based: the map alone lights the model and shows behind it
+        y << "environment: {type: map, file: \"" << o.hdri << "\", rotation: 0, intensity: 1}\n";
+    } else {
+        y << "environment: {type: gradient, top: [0.55, 0.6, 0.7], bottom: [0.12, 0.11, 0.1], intensity: 0.35}\n"
+          << "lights:\n"
+          << "  - {name: key, type: quad, position: " << vec(around(-40, 40, 3)) << ", size: [" << num(1.2 * radius) << ", " << num(1.2 * radius)
+          << "], target: " << vec(centre) << ", intensity: 9}\n"
+          << "  - {name: fill, type: quad, position: " << vec(around(50, 20, 3)) << ", size: [" << num(1.6 * radius) << ", " << num(1.6 * radius)
+          << "], target: " << vec(centre) << ", color: [0.85, 0.9, 1], intensity: 2.5}\n"
+          << "  - {name: rim, type: quad, position: " << vec(around(170, 35, 3)) << ", size: [" << num(0.8 * radius) << ", " << num(0.8 * radius)
+          << "], target: " << vec(centre) << ", intensity: 10}\n";
+    }
+    y << "materials:\n"
       << "  model: {type: diffuse, color: [0.75, 0.72, 0.68]}\n"
       << "  ground: {type: diffuse, color: [0.5, 0.5, 0.5]}\n"
       << "objects:\n"

@@ -123,5 +123,46 @@ TEST(Turntable, NegativeAxesAreTakenAsValues) {
     EXPECT_EQ(runCli({"turntable", model, "--up", "w"}).code, kExitUsage);
 }
 
+TEST(TurntableHdri, TheMapLightsTheModelInsteadOfTheStudio) {
+    TempFolder dir("turntable-hdri");
+    const std::string model = pyramid(dir, "y");
+    scene::TurntableOptions t;
+    t.model = model;
+    t.width = t.height = 8;
+    t.output = "frames/frame_####.png";
+    const scene::TurntableModel read = scene::readTurntableModel(t);
+    const std::string studioFolder = scene::turntableFolderName(t, read);
+    const scene::SceneDesc studio = scene::parseScene(scene::turntableScene(t, read), "turntable.yaml", "");
+    EXPECT_TRUE(std::holds_alternative<environments::Gradient>(studio.environment.kind));
+    EXPECT_EQ(studio.lights.size(), 3u);  // without --hdri, today's studio: key, fill and rim
+    t.hdri = std::string(KEYRAY_SOURCE_DIR) + "/scenes/hdri/studio.exr";
+    const scene::SceneDesc lit = scene::parseScene(scene::turntableScene(t, read), "turntable.yaml", "");
+    ASSERT_TRUE(std::holds_alternative<environments::Map>(lit.environment.kind));
+    EXPECT_EQ(std::get<environments::Map>(lit.environment.kind).file, t.hdri);
+    EXPECT_TRUE(lit.lights.empty());
+    // Another map, another folder: frames of different lighting never mix
+    EXPECT_NE(scene::turntableFolderName(t, read), studioFolder);
+    EXPECT_EQ(scene::turntableFolderName(t, read).substr(0, studioFolder.size() - 8), studioFolder.substr(0, studioFolder.size() - 8));
+}
+
+TEST(TurntableHdri, AMissingMapIsRefusedBeforeRendering) {
+    TempFolder dir("turntable-hdri-missing");
+    const std::string model = pyramid(dir, "y");
+    const auto r = runCli({"turntable", model, "-o", dir.file("p.gif"), "--hdri", dir.file("none.exr")});
+    EXPECT_EQ(r.code, kExitNoInput);
+    EXPECT_EQ(r.err, "--hdri: " + dir.file("none.exr") + ": no such file\n");
+}
+
+TEST(TurntableHdri, TheCommandRendersWithTheMap) {
+    TempFolder dir("turntable-hdri-render");
+    const std::string model = pyramid(dir, "y");
+    const auto r = runCli({"turntable", model, "-o", dir.file("p.gif"), "--seconds", "0.25", "--fps", "4", "--resolution", "8x8", "--spp", "1",
+                           "--hdri", std::string(KEYRAY_SOURCE_DIR) + "/scenes/hdri/studio.exr", "--scene-out", dir.file("p.yaml")});
+    if (r.code == kExitUnavailable) GTEST_SKIP() << "ffmpeg not installed (apt-get install ffmpeg): " << r.err;
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(testing::readBytes(dir.file("p.yaml")).find("environment: {type: map, file: \"" + std::string(KEYRAY_SOURCE_DIR) + "/scenes/hdri/studio.exr\""),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace keyray::cli

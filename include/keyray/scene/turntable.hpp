@@ -20,6 +20,9 @@ struct TurntableOptions {
     std::string up;
     std::string output;       ///< the frame pattern
     int tessellation = 16;
+    /// An equirectangular HDR map (absolute) that lights the model and shows behind it instead of the
+    /// built-in studio (a gradient sky and three soft lights); empty: the studio
+    std::string hdri;
 };
 
 /// The model of a turntable, read once, and the up axis chosen for it.
@@ -47,7 +50,7 @@ TurntableModel readTurntableModel(const TurntableOptions& options);
 /// The name of the folder a turntable's frames go to, made of its settings so that two turntables of
 /// different settings never share frames: the model's stem, resolution, fps, seconds, spp and up axis,
 /// then a hash of everything the frames depend on (the model's full path, size and modification time,
-/// the tessellation, the scene generator's version), e.g. "teapot_64x36_8fps_1s_1spp_upz_3fa9c2d1".
+/// the tessellation, the scene generator's version, and the HDR map's path, size and modification time), e.g. "teapot_64x36_8fps_1s_1spp_upz_3fa9c2d1".
 std::string turntableFolderName(const TurntableOptions& options, const TurntableModel& model);
 
 /// The turntable scene as YAML (format 1) for \p model (read with readTurntableModel).
