@@ -6,7 +6,7 @@
 # Run: blender -b --factory-startup -noaudio --python sky_nishita.py -- OUTDIR ELEVATION_DEGREES SPP
 import bpy, sys, math, os
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tests", "render"))
-from blender_common import cycles_scene
+from blender_common import cycles_scene, diffuse_plane
 argv = sys.argv[sys.argv.index("--") + 1:]
 out, elevation, spp = argv[0], float(argv[1]), int(argv[2])
 sc = cycles_scene(16, 16, spp)
@@ -30,15 +30,7 @@ cam_obj.rotation_euler = (math.pi, 0, 0)       # rotation 0 looks down -Z: turne
 sc.render.filepath = f"{out}/cycles_zenith.exr"
 bpy.ops.render.render(write_still=True)
 # A white plane seen from 1 m above
-mat = bpy.data.materials.new("white")
-mat.use_nodes = True
-nodes = mat.node_tree.nodes
-nodes.remove(nodes["Principled BSDF"])
-diffuse = nodes.new("ShaderNodeBsdfDiffuse")
-diffuse.inputs["Color"].default_value = (1, 1, 1, 1)
-mat.node_tree.links.new(diffuse.outputs["BSDF"], nodes["Material Output"].inputs["Surface"])
-bpy.ops.mesh.primitive_plane_add(size=1000, location=(0, 0, 0))
-bpy.context.active_object.data.materials.append(mat)
+diffuse_plane(1000, 1.0)
 cam_obj.rotation_euler = (0, 0, 0)             # looking down
 sc.render.filepath = f"{out}/cycles_plane.exr"
 bpy.ops.render.render(write_still=True)

@@ -4,7 +4,7 @@
 # Run: blender -b --factory-startup -noaudio --python blender_units.py -- OUTDIR SIZE SPP POWER SUN_STRENGTH AREA_SIZE
 import bpy, sys, math, os
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from blender_common import cycles_scene
+from blender_common import cycles_scene, diffuse_plane
 argv = sys.argv[sys.argv.index("--") + 1:]
 out, size, spp = argv[0], int(argv[1]), int(argv[2])
 power, sun_strength, area_size = float(argv[3]), float(argv[4]), float(argv[5])
@@ -17,15 +17,7 @@ world.use_nodes = True
 world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.0
 sc.world = world
 
-mat = bpy.data.materials.new("white")
-mat.use_nodes = True
-nodes = mat.node_tree.nodes
-nodes.remove(nodes["Principled BSDF"])
-diffuse = nodes.new("ShaderNodeBsdfDiffuse")
-diffuse.inputs["Color"].default_value = (0.8, 0.8, 0.8, 1)
-mat.node_tree.links.new(diffuse.outputs["BSDF"], nodes["Material Output"].inputs["Surface"])
-bpy.ops.mesh.primitive_plane_add(size=20, location=(0, 0, 0))
-bpy.context.active_object.data.materials.append(mat)
+diffuse_plane(20, 0.8)
 
 cam = bpy.data.cameras.new("cam")
 cam.angle = math.radians(10)                   # a square image: the same angle both ways
