@@ -238,7 +238,29 @@ EnvironmentMap::EnvironmentMap(environments::LatLongImage texels) : image(std::m
             cells[std::size_t(cy) * std::size_t(cw) + std::size_t(cx)] = float(sum) * sinTheta;
         }
     }
-    distribution = Distribution2D(cells.data(), std::size_t(cw), std::size_t(ch));
+    // MIS compensation (Karlik et al. 2019): the luminance less its mean over the sphere, so that light
+    // samples go where the map is brighter than average and BSDF samples (which every vertex that
+    // samples lights also takes, and which reach every direction its BSDF reflects into) carry the
+    // rest. A map without contrast (all cells at the mean) keeps the plain distribution
+    double weighted = 0, solidAngle = 0;
+    for (int cy = 0; cy < ch; ++cy) {
+        const double sinTheta = std::sin((cy + 0.5) / ch * pi<double>);
+        for (int cx = 0; cx < cw; ++cx) weighted += double(cells[std::size_t(cy) * std::size_t(cw) + std::size_t(cx)]);
+        solidAngle += sinTheta * cw;
+    }
+    const double mean = weighted / solidAngle;
+    std::vector<float> lessMean(cells.size());
+    double kept = 0;
+    for (int cy = 0; cy < ch; ++cy) {
+        const double sinTheta = std::sin((cy + 0.5) / ch * pi<double>);
+        for (int cx = 0; cx < cw; ++cx) {
+            const std::size_t i = std::size_t(cy) * std::size_t(cw) + std::size_t(cx);
+            lessMean[i] = float(std::max(0.0, double(cells[i]) - mean * sinTheta));
+            kept += double(lessMean[i]);
+        }
+    }
+    compensated = kept > 1e-6 * weighted;
+    distribution = Distribution2D(compensated ? lessMean.data() : cells.data(), std::size_t(cw), std::size_t(ch));
 }
 
 std::string EnvironmentMap::warning(const std::string& file) const {

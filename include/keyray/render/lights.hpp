@@ -38,11 +38,14 @@ struct KindEmitters<scene::Kinds<K...>> {
 /// at most kMaxDistributionWidth x kMaxDistributionWidth / 2 (one per texel for maps up to 2048 x 1024,
 /// else blocks of texels), each weighted by the mean of the bilinear lookup's luminance over the cell
 /// (its texels and, weighted 1/8 per axis, the ones around it: never 0 where the lookup is not) and by
-/// sin(theta) at its centre (the solid angle a cell covers).
+/// sin(theta) at its centre (the solid angle a cell covers); then MIS-compensated: less the mean
+/// luminance over the sphere, clamped at 0 (light sampling only where the map is brighter than average;
+/// BSDF sampling covers the rest).
 struct EnvironmentMap {
     static constexpr int kMaxDistributionWidth = 2048;
     environments::LatLongImage image;
     Distribution2D distribution;
+    bool compensated = false;         ///< the distribution is MIS-compensated (the mean taken off)
     std::size_t nonFiniteTexels = 0;  ///< NaN or infinite values, read as 0
     std::size_t negativeTexels = 0;   ///< negative values, read as 0
     float mostNegative = 0;           ///< the lowest of them
