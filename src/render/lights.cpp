@@ -211,9 +211,7 @@ EnvironmentMap::EnvironmentMap(environments::LatLongImage texels) : image(std::m
     // mean of the bilinear lookup over the cell: the block's texels and, with weight 1/8 per axis, the
     // texels around it (so the density is never 0 where a lookup is not), half of the block's edge
     // texels' weight going to them; separable, along x and then along y
-    std::vector<float> luminance(std::size_t(w) * std::size_t(h));
-    for (std::size_t i = 0; i < luminance.size(); ++i)
-        luminance[i] = 0.2126f * image.rgb[3 * i] + 0.7152f * image.rgb[3 * i + 1] + 0.0722f * image.rgb[3 * i + 2];
+    const auto luminance = [&](std::size_t i) { return 0.2126f * image.rgb[3 * i] + 0.7152f * image.rgb[3 * i + 1] + 0.0722f * image.rgb[3 * i + 2]; };
     const int bx = (w + kMaxDistributionWidth - 1) / kMaxDistributionWidth, by = (h + kMaxDistributionWidth / 2 - 1) / (kMaxDistributionWidth / 2);
     const int cw = (w + bx - 1) / bx, ch = (h + by - 1) / by;
     const auto footprint = [](int cell, int block, int size, auto&& add) {
@@ -227,7 +225,7 @@ EnvironmentMap::EnvironmentMap(environments::LatLongImage texels) : image(std::m
     for (int y = 0; y < h; ++y)
         for (int cx = 0; cx < cw; ++cx)
             footprint(cx, bx, w, [&](int x, double weight) {
-                rows[std::size_t(y) * std::size_t(cw) + std::size_t(cx)] += weight * double(luminance[std::size_t(y) * std::size_t(w) + std::size_t((x % w + w) % w)]);
+                rows[std::size_t(y) * std::size_t(cw) + std::size_t(cx)] += weight * double(luminance(std::size_t(y) * std::size_t(w) + std::size_t((x % w + w) % w)));
             });
     std::vector<float> cells(std::size_t(cw) * std::size_t(ch));
     for (int cy = 0; cy < ch; ++cy) {
