@@ -1,6 +1,6 @@
 # From noon into sunset in two seconds: the analytic sky (Preetham et al. 1999) with its sun disc,
 # the sun's direction animated from high in the south-west down to the horizon while the camera drifts
-# past a few objects. Quick at its own settings (about a second a frame on two cores).
+# past a few objects. Quick at its own settings: 480 x 270, 16 spp, 3 bounces.
 keyray: 1
 render:
   resolution: [480, 270]
