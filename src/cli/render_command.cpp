@@ -354,6 +354,9 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         finish(exitCode(e.kind()));
         throw;
     }
+    if (const render::EnvironmentMap* map = renderer->environmentMap(); map && !options.quiet)
+        if (const std::string w = map->warning(std::get<environments::Map>(scene.environment.kind).file); !w.empty())
+            err << "keyray: warning: " << w << "\n";
     const double buildSeconds = secondsSince(start);
     Progress progress(err, style, options.quiet, todo.size());
     render::FrameStats total;

@@ -6,9 +6,11 @@
 
 #include <keyray/environments/constant.hpp>
 #include <keyray/environments/gradient.hpp>
+#include <keyray/environments/map.hpp>
+#include <keyray/environments/sky.hpp>
 
 namespace keyray::environments {
 
-using EnvironmentKinds = scene::Kinds<Constant, Gradient>;
+using EnvironmentKinds = scene::Kinds<Constant, Gradient, Map, Sky>;
 
 }  // namespace keyray::environments
