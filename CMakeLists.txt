@@ -66,6 +66,7 @@ add_library(keyray_scene STATIC
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
   src/scene/reference.cpp
+  src/scene/textures.cpp
 )
 target_link_libraries(keyray_scene PUBLIC keyray_anim keyray_core PRIVATE yaml-cpp tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
 
@@ -77,6 +78,7 @@ add_library(keyray_render STATIC
   src/render/integrator.cpp
   src/render/film.cpp
   src/render/renderer.cpp
+  src/render/texturing.cpp
 )
 # render reads images (environment maps, textures) through io, the one layer that knows OpenImageIO
 target_link_libraries(keyray_render PUBLIC keyray_scene keyray_io embree TBB::tbb)
@@ -89,6 +91,7 @@ add_library(keyray_io STATIC
   src/io/compare.cpp
   src/io/flip.cpp
   src/io/video.cpp
+  src/io/texture.cpp
 )
 target_link_libraries(keyray_io PUBLIC keyray_core PkgConfig::OIIO)
 
@@ -145,6 +148,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_reference.cpp
+    tests/scene/test_textures.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -159,13 +163,13 @@ if(KEYRAY_BUILD_TESTS)
   endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
-    tests/render/test_outputs.cpp)
+    tests/render/test_outputs.cpp tests/render/test_texturing.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path)
+  foreach(case materials lights interpolations hierarchy exr orbit path uv_orientation)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
@@ -182,7 +186,7 @@ if(KEYRAY_BUILD_TESTS)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/every_frame.sh $<TARGET_FILE:keyray> ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_BINARY_DIR}/every-frame)
   set_tests_properties(render.every_frame PROPERTIES TIMEOUT 120)
 
-  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp tests/io/test_flip.cpp)
+  add_executable(test_io tests/io/test_compare.cpp tests/io/test_atomic_file.cpp tests/io/test_flip.cpp tests/io/test_texture.cpp)
   target_link_libraries(test_io PRIVATE keyray_io keyray_cli GTest::gtest_main)
   target_compile_definitions(test_io PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60)

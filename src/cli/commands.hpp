@@ -31,6 +31,7 @@ struct RenderOptions {
     /// overwrite: render every frame; skipExisting: a regular file at a frame's path is enough to skip
     /// it; neither: skip a frame only when its file's provenance is the frame that would be rendered now
     bool overwrite = false, skipExisting = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
+    bool noTextures = false;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

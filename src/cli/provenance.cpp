@@ -90,7 +90,7 @@ std::string sceneContentHash(const scene::SceneDesc& scene) {
 }
 
 Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHash, int frame) {
-    return {
+    Provenance provenance{
         {"keyray", KEYRAY_VERSION},
         {"frame", std::to_string(frame)},
         {"resolution", std::to_string(in.width) + "x" + std::to_string(in.height)},
@@ -103,6 +103,8 @@ Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHa
         {"embree_isa", in.embreeIsa.empty() ? "auto" : in.embreeIsa},
         {"scene", sceneHash},
     };
+    if (in.noTextures) provenance.insert(provenance.end() - 1, {"textures", "off"});  // only when off: earlier frames stay current
+    return provenance;
 }
 
 std::string formatProvenance(const Provenance& provenance) {

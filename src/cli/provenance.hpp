@@ -25,6 +25,7 @@ struct ProvenanceInputs {
     std::uint64_t seed = 0;
     std::string format;  ///< "png" or "exr"
     bool aovs = false, fixedNoise = false;
+    bool noTextures = false;
     std::string embreeIsa;  ///< empty: Embree's choice
 };
 

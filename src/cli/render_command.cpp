@@ -139,6 +139,7 @@ Command addRender(CLI::App& app) {
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
+    c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
     return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
@@ -152,6 +153,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.seed = options.seed;
     settings.aovs = options.aovs;
     settings.fixedNoise = options.fixedNoise;
+    settings.noTextures = options.noTextures;
     settings.embreeIsa = options.embreeIsa;
     if (!options.resolution.empty()) {
         const Resolution size = parseResolution(options.resolution);
@@ -206,6 +208,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     inputs.format = ext.substr(1);
     inputs.aovs = options.aovs;
     inputs.fixedNoise = options.fixedNoise;
+    inputs.noTextures = options.noTextures;
     inputs.embreeIsa = options.embreeIsa;
     const std::string sceneHash = sceneContentHash(scene);
     std::vector<int> todo, skipped;

@@ -62,7 +62,12 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         if (depth > maxBounces_) break;  // the ray was traced for its emitter hit only
 
         const Instance& instance = scene_.instances()[hit.instance];
-        const scene::MaterialState& material = frame_.objects[std::size_t(instance.object)].material;
+        scene::MaterialState material = frame_.objects[std::size_t(instance.object)].material;
+        if (textures_ && textures_->textured(instance.object)) {
+            glm::vec3 dpdx, dpdy;
+            footprint_->at(hit.position, hit.geometricNormal, dpdx, dpdy);
+            textures_->apply(instance.object, hit, uvDerivatives(hit.dpdu, hit.dpdv, dpdx, dpdy), material);
+        }
         const Bsdf bsdf(material);
         const glm::vec3 wo = -direction;
         glm::vec3 ng = hit.geometricNormal, ns = hit.shadingNormal;

@@ -1,10 +1,12 @@
 #include <keyray/render/render_scene.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/render/texturing.hpp>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -105,6 +107,7 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
     for (std::size_t i = 0; i < shapes_.size(); ++i)
         if (shapes_[i] == shape) return int(i);
     Prototype p = makePrototype(shape);
+    if (!p.sphere) generateTangents(p.mesh);  // meshes with UVs and no file tangents, for normal maps
     RTCScene scene = rtcNewScene(device_.get());
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
     RTCGeometry geometry;
@@ -284,17 +287,58 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
     const glm::vec3 objectGeometric = glm::normalize(ng);
     glm::vec3 objectShading = objectGeometric;
     hit.twoSided = false;
+    hit.uv[0] = hit.uv[1] = glm::vec2(0);
+    hit.dpdu = hit.dpdv = glm::vec3(0);
+    hit.color = glm::vec4(1);
+    hit.tangent = glm::vec4(0);
+    glm::vec3 objectTangent(0);
+    float handedness = 1;
     if (!p.sphere) {
         const TriangleMesh& m = p.mesh;
         const unsigned* tri = &m.indices[3 * std::size_t(primitive)];
         const float w = 1 - u - v;
         objectShading = glm::normalize(w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]]);
         hit.twoSided = m.twoSided;
+        const shapes::VertexAttributes& a = m.attributes;
+        for (int s = 0; s < 2; ++s)
+            if (!a.uv[s].empty()) hit.uv[s] = w * a.uv[s][tri[0]] + u * a.uv[s][tri[1]] + v * a.uv[s][tri[2]];
+        if (!a.colors.empty()) hit.color = w * a.colors[tri[0]] + u * a.colors[tri[1]] + v * a.colors[tri[2]];
+        if (!a.tangents.empty()) {
+            objectTangent = glm::vec3(w * a.tangents[tri[0]] + u * a.tangents[tri[1]] + v * a.tangents[tri[2]]);
+            handedness = a.tangents[tri[0]].w;
+        }
+        if (!a.uv[0].empty()) {
+            const TriangleDerivatives d = triangleDerivatives(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]],
+                                                              a.uv[0][tri[0]], a.uv[0][tri[1]], a.uv[0][tri[2]]);
+            const glm::mat3 linear(instance.worldFromObject);
+            hit.dpdu = linear * d.dpdu;
+            hit.dpdv = linear * d.dpdv;
+        }
+    } else {
+        // Longitude and latitude: u once round the Y axis from +X towards -Z, v from the north pole down
+        const glm::vec3 n = objectGeometric;
+        const float phi = std::atan2(-n.z, n.x), theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
+        hit.uv[0] = {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi), theta / kPi};
+        const glm::mat3 linear(instance.worldFromObject);
+        hit.dpdu = linear * (2 * kPi * p.radius * glm::vec3(n.z, 0, -n.x));
+        const float sinTheta = std::sin(theta);
+        hit.dpdv = linear * (kPi * p.radius * glm::vec3(std::cos(theta) * n.x / std::max(sinTheta, 1e-6f), -sinTheta,
+                                                        std::cos(theta) * n.z / std::max(sinTheta, 1e-6f)));
+        objectTangent = glm::vec3(n.z, 0, -n.x);
+        // v runs down from the pole, so up the image is towards the pole: cross(n, dp/du) points there
     }
     hit.objectNormal = objectGeometric;
     hit.geometricNormal = glm::normalize(instance.normalFromObject * objectGeometric);
     hit.shadingNormal = glm::normalize(instance.normalFromObject * objectShading);
     if (glm::dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
+    // The tangent moves with the surface (a mirroring transform flips its handedness), orthogonal to
+    // the shading normal
+    if (objectTangent != glm::vec3(0)) {
+        const glm::vec3 worldTangent = glm::mat3(instance.worldFromObject) * objectTangent;
+        const glm::vec3 orthogonal = worldTangent - hit.shadingNormal * glm::dot(hit.shadingNormal, worldTangent);
+        const float length = glm::length(orthogonal);
+        if (length > 0 && std::isfinite(length)) hit.tangent = glm::vec4(orthogonal / length, instance.determinant < 0 ? -handedness : handedness);
+    }
 }
 
 bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const {

@@ -40,7 +40,8 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       spp_(settings.spp > 0 ? settings.spp : scene.render.spp),
       seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
       device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
-      renderScene_(std::make_unique<RenderScene>(scene, device_)) {}
+      renderScene_(std::make_unique<RenderScene>(scene, device_)),
+      textures_(std::make_unique<SceneTextures>(scene, scene.render.textures && !settings.noTextures, scene.render.textureCacheMb)) {}
 
 Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress, const StopCheck& stop) {
     // Evaluate the animation and bring Embree to this frame
@@ -51,8 +52,9 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
 
     start = std::chrono::steady_clock::now();
     const LightSet lights(frame, *renderScene_);
-    const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces);
     const PinholeCamera camera(frame.camera, width_, height_);
+    const CameraFootprint footprint(camera.origin(), 2 * std::tan(glm::radians(float(frame.camera.fovDegrees)) / 2) / float(height_), spp_);
+    const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
     const scene::PixelFilter filter = scene_.render.filter;
     const std::uint64_t frameKey = settings_.fixedNoise ? 0 : std::uint64_t(std::llround(frameNumber * 1024.0));
 

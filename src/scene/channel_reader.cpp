@@ -1,9 +1,13 @@
 #include "channel_reader.hpp"
 
 #include <keyray/anim/key_rules.hpp>
+#include <keyray/core/error.hpp>
+
+#include <filesystem>
 
 #include <optional>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 namespace keyray::scene::loading {
@@ -21,21 +25,24 @@ anim::Extrapolation extrapolation(const Loader& L, const Node& node, const std::
     return choice(L, node, path, "extrapolation", options);
 }
 
+/// One mode for both ends or sides, or a list of two, \p names ("[before, after]") in the message.
+template <typename T, typename Parse>
+std::pair<T, T> oneOrTwoModes(const Loader& L, const Node& node, const std::string& path, const std::string& names, const Parse& parse) {
+    if (node.kind != Kind::Sequence) {
+        const T mode = parse(L, node, path);
+        return {mode, mode};
+    }
+    if (node.items.size() != 2) L.fail(node, path, "expected a mode or a list of 2 modes " + names + ", got " + std::to_string(node.items.size()));
+    return {parse(L, *node.items[0], indexPath(path, 0)), parse(L, *node.items[1], indexPath(path, 1))};
+}
+
 /// Options shared by every channel mapping: interpolation and extrapolate (one mode, or [before, after]).
 anim::ChannelOptions channelOptions(const Loader& L, MapReader& map, anim::Interpolation defaultKind) {
     anim::ChannelOptions options;
     options.interpolation = defaultKind;
     if (const Node* node = map.get("interpolation")) options.interpolation = interpolation(L, *node, map.path("interpolation"));
-    if (const Node* node = map.get("extrapolate")) {
-        const std::string path = map.path("extrapolate");
-        if (node->kind == Kind::Sequence) {
-            if (node->items.size() != 2) L.fail(*node, path, "expected a mode or a list of 2 modes [before, after], got " + std::to_string(node->items.size()));
-            options.before = extrapolation(L, *node->items[0], indexPath(path, 0));
-            options.after = extrapolation(L, *node->items[1], indexPath(path, 1));
-        } else {
-            options.before = options.after = extrapolation(L, *node, path);
-        }
-    }
+    if (const Node* node = map.get("extrapolate"))
+        std::tie(options.before, options.after) = oneOrTwoModes<anim::Extrapolation>(L, *node, map.path("extrapolate"), "[before, after]", extrapolation);
     return options;
 }
 
@@ -198,6 +205,79 @@ QuatChannel orientationChannel(const Loader& L, const Node& node, const std::str
     } catch (const anim::ChannelError& e) {
         L.fail(node, path, e.detail());
     }
+}
+
+bool isTexture(const Node& node) {
+    if (node.kind != Kind::Map) return false;
+    for (const auto& [k, v] : node.entries)
+        if (k->text == "texture") return true;
+    return false;
+}
+
+namespace {
+
+TextureWrap wrapMode(const Loader& L, const Node& node, const std::string& path) {
+    return choice<TextureWrap>(L, node, path, "wrap mode",
+                               {{"repeat", TextureWrap::Repeat}, {"clamp", TextureWrap::Clamp}, {"mirror", TextureWrap::Mirror}, {"black", TextureWrap::Black}});
+}
+
+/// "scene.yaml:12:7: materials.wood.color", the prefix of a located message.
+std::string location(const Loader& L, const Node& node, const std::string& path) {
+    return L.name() + ":" + std::to_string(node.line) + ":" + std::to_string(node.column) + ": " + path;
+}
+
+}  // namespace
+
+TexturedParam readTexture(const Loader& L, const Node& node, const std::string& path, std::string_view param, ParamType type,
+                          const Node*& factor, double* normalScale) {
+    MapReader map(L, node, path);
+    TexturedParam out;
+    out.param = std::string(param);
+    TextureRef& t = out.texture;
+    const Node& file = map.require("texture");
+    const std::string name = text(L, file, map.path("texture"));
+    if (name.empty()) L.fail(file, map.path("texture"), "expected a file path, got an empty string");
+    t.path = L.resolve(name);
+    t.where = location(L, file, map.path("texture")) + ": " + name;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(t.path, ec)) throw Error(ErrorKind::MissingInput, t.where + ": no such file");
+    // Colour images are sRGB-encoded unless they are float images (EXR, HDR); numbers are data
+    const std::string ext = std::filesystem::path(t.path).extension().string();
+    const bool floatImage = ext == ".exr" || ext == ".EXR" || ext == ".hdr" || ext == ".HDR";
+    t.colorSpace = type == ParamType::Color && !floatImage ? TextureColorSpace::Srgb : TextureColorSpace::Linear;
+    factor = nullptr;
+    if (type == ParamType::Vector) {
+        // A normal map: data, with the spec's scale of its x and y instead of a factor
+        t.colorSpace = TextureColorSpace::Linear;
+        if (const Node* n = map.get("scale")) *normalScale = number(L, *n, map.path("scale"));
+    } else {
+        factor = map.get("factor");
+    }
+    if (const Node* n = map.get("uv_scale")) t.transform.scale = numbers<2>(L, *n, map.path("uv_scale"));
+    if (const Node* n = map.get("uv_offset")) t.transform.offset = numbers<2>(L, *n, map.path("uv_offset"));
+    if (const Node* n = map.get("uv_rotation")) t.transform.rotation = number(L, *n, map.path("uv_rotation")) * 3.14159265358979323846 / 180;
+    if (const Node* n = map.get("uv_set")) {
+        t.texCoord = int(integer(L, *n, map.path("uv_set"), 0));
+        if (t.texCoord > 1) L.fail(*n, map.path("uv_set"), "expected UV set 0 or 1, got " + n->text);
+    }
+    if (const Node* n = map.get("wrap")) std::tie(t.wrapS, t.wrapT) = oneOrTwoModes<TextureWrap>(L, *n, map.path("wrap"), "[s, t]", wrapMode);
+    if (const Node* n = type == ParamType::Vector ? nullptr : map.get("colorspace"))
+        t.colorSpace = choice<TextureColorSpace>(L, *n, map.path("colorspace"), "colour space",
+                                                 {{"srgb", TextureColorSpace::Srgb}, {"linear", TextureColorSpace::Linear}});
+    if (const Node* n = type == ParamType::Vector ? nullptr : map.get("channel")) {
+        if (type == ParamType::Color) L.fail(*n, map.path("channel"), "a colour takes the texture's r, g and b: 'channel' is for numbers");
+        t.channel = choice<int>(L, *n, map.path("channel"), "channel", {{"r", 0}, {"g", 1}, {"b", 2}, {"a", 3}});
+    }
+    map.finish();
+    return out;
+}
+
+NormalMap readNormalMap(const Loader& L, const Node& node, const std::string& path) {
+    if (!isTexture(node)) L.fail(node, path, "expected a mapping with 'texture' (and 'scale'), got " + describe(node));
+    NormalMap map;
+    const Node* unused = nullptr;
+    map.texture = readTexture(L, node, path, "normal_map", ParamType::Vector, unused, &map.scale).texture;
+    return map;
 }
 
 void checkRange(const Loader& L, const Node& node, const std::string& path, const ScalarChannel& c, double lo, double hi,

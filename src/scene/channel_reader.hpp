@@ -44,18 +44,49 @@ void optionalChannel(const Loader&, MapReader& map, std::string_view key, Assign
     if (const Node* node = map.get(key)) assign(*node, map.path(key));
 }
 
-/// Reads every parameter of a kind that \p map gives, from the kind's own parameter list.
+/// Whether \p node is a texture mapping (`{texture: file, ...}`) rather than a value or a channel.
+bool isTexture(const Node& node);
+
+/// A texture mapping for parameter \p param of type \p type: `{texture: file, factor: value,
+/// uv_scale, uv_offset, uv_rotation, uv_set, wrap, colorspace, channel}`. The file is resolved against
+/// the scene's folder and must exist (MissingInput, with the location). \p factor gets the factor's
+/// node, or null when there is none.
+TexturedParam readTexture(const Loader& L, const Node& node, const std::string& path, std::string_view param, ParamType type,
+                          const Node*& factor, double* normalScale = nullptr);
+
+/// A material's `normal_map: {texture: file, scale: 1, uv_scale, uv_offset, uv_rotation, uv_set, wrap}`:
+/// a tangent-space normal map (linear data), its x and y scaled by `scale`.
+NormalMap readNormalMap(const Loader& L, const Node& node, const std::string& path);
+
+/// Reads every parameter of a kind that \p map gives, from the kind's own parameter list. With
+/// \p textures, a parameter the kind lists in textureSlots() may be a texture mapping: its factor
+/// becomes the channel (1 when none is given) and the texture is added to \p textures.
 template <typename K>
-void readParams(const Loader& L, MapReader& map, K& kind) {
+void readParams(const Loader& L, MapReader& map, K& kind, MaterialTextures* textures = nullptr) {
     const Node* direction = nullptr;
     forEachParam<K>([&](const auto& param) {
         if (param.required) map.require(param.name);
-        optionalChannel(L, map, param.name, [&](const Node& n, const std::string& p) {
+        optionalChannel(L, map, param.name, [&](const Node& node, const std::string& p) {
             auto& channel = kind.*param.member;
             using C = std::decay_t<decltype(channel)>;
+            const Node* factorNode = &node;
+            if constexpr (std::is_same_v<C, ScalarChannel> || std::is_same_v<C, ColorChannel>) {
+                if (textures && isTexture(node)) {
+                    bool slot = false;
+                    forEachTextureSlot<K>([&](const auto& s) { slot = slot || s.name == param.name; });
+                    if (!slot) L.fail(node, p, "a " + std::string(K::kName) + " material's '" + std::string(param.name) + "' takes no texture");
+                    textures->params.push_back(readTexture(L, node, p, param.name, param.type, factorNode));
+                    if (!factorNode) {
+                        channel = C(std::decay_t<decltype(channel.value(0.0))>(1));
+                        return;
+                    }
+                }
+            }
+            const Node& n = *factorNode;
+            const std::string factorPath = factorNode == &node ? p : p + ".factor";
             if constexpr (std::is_same_v<C, ScalarChannel>) {
-                channel = scalarChannel(L, n, p);
-                if (param.range) checkRange(L, n, p, channel, param.range->min, param.range->max, std::string(param.range->expected));
+                channel = scalarChannel(L, n, factorPath);
+                if (param.range) checkRange(L, n, factorPath, channel, param.range->min, param.range->max, std::string(param.range->expected));
             } else if constexpr (std::is_same_v<C, Vec2Channel>) {
                 channel = channel2(L, n, p);
                 if (param.range)
@@ -69,7 +100,7 @@ void readParams(const Loader& L, MapReader& map, K& kind) {
                 channel = vec3Channel(L, n, p);
             } else {
                 if (param.type == ParamType::Direction) direction = &n;
-                channel = param.type == ParamType::Color ? colorChannel(L, n, p) : vec3Channel(L, n, p);
+                channel = param.type == ParamType::Color ? colorChannel(L, n, factorPath) : vec3Channel(L, n, factorPath);
             }
         });
     });

@@ -47,6 +47,138 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
     return out;
 }
 
+/// Reads accessor \p index as floats, count x \p components: floats as they are, normalised unsigned
+/// bytes and shorts mapped to [0, 1] (what TEXCOORD_n and COLOR_0 may be).
+std::vector<float> readNormalized(const std::string& path, const tinygltf::Model& m, int index, int components) {
+    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return readFloats(path, m, index, components);
+    const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 0;
+    if (size == 0 || !a.normalized) fail(path, "accessor " + std::to_string(index) + ": expected floats or normalised unsigned bytes or shorts");
+    if (tinygltf::GetNumComponentsInType(std::uint32_t(a.type)) != components)
+        fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
+    const tinygltf::Buffer& buffer = m.buffers.at(std::size_t(view.buffer));
+    const std::size_t element = std::size_t(components * size), stride = view.byteStride ? view.byteStride : element;
+    const std::size_t start = view.byteOffset + a.byteOffset;
+    if (a.count > 0 && start + stride * (a.count - 1) + element > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
+        fail(path, "accessor " + std::to_string(index) + " reaches past its buffer");
+    std::vector<float> out(a.count * std::size_t(components));
+    const float scale = size == 1 ? 1.0f / 255 : 1.0f / 65535;
+    for (std::size_t i = 0; i < a.count; ++i)
+        for (int c = 0; c < components; ++c) {
+            std::uint16_t v = 0;
+            std::memcpy(&v, buffer.data.data() + start + i * stride + std::size_t(c * size), std::size_t(size));
+            out[i * std::size_t(components) + std::size_t(c)] = float(v) * scale;
+        }
+    return out;
+}
+
+/// The vertex attributes of a primitive beside its positions: TEXCOORD_0 and _1, TANGENT, COLOR_0.
+void readAttributes(const std::string& path, const tinygltf::Model& model, const tinygltf::Primitive& prim, MeshData& data) {
+    const std::size_t count = data.positions.size();
+    auto attribute = [&](const char* name) {
+        const auto found = prim.attributes.find(name);
+        return found == prim.attributes.end() ? -1 : found->second;
+    };
+    auto check = [&](std::size_t n, const char* name) {
+        if (n != count) fail(path, std::string("a primitive's ") + name + " and positions differ in count");
+    };
+    for (int set = 0; set < 2; ++set) {
+        const int index = attribute(set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
+        if (index < 0) continue;
+        const std::vector<float> uv = readNormalized(path, model, index, 2);
+        for (std::size_t i = 0; i < uv.size(); i += 2) data.attributes.uv[set].emplace_back(uv[i], uv[i + 1]);
+        check(data.attributes.uv[set].size(), set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
+    }
+    if (const int index = attribute("TANGENT"); index >= 0) {
+        const std::vector<float> t = readFloats(path, model, index, 4);
+        for (std::size_t i = 0; i < t.size(); i += 4) {
+            const glm::vec3 xyz(t[i], t[i + 1], t[i + 2]);
+            const float length = glm::length(xyz);
+            data.attributes.tangents.emplace_back(length > 0 ? xyz / length : glm::vec3(1, 0, 0), t[i + 3] < 0 ? -1.0f : 1.0f);
+        }
+        check(data.attributes.tangents.size(), "TANGENT");
+    }
+    if (const int index = attribute("COLOR_0"); index >= 0) {
+        const int components = tinygltf::GetNumComponentsInType(std::uint32_t(model.accessors.at(std::size_t(index)).type));
+        if (components != 3 && components != 4) fail(path, "COLOR_0: expected 3 or 4 components");
+        const std::vector<float> c = readNormalized(path, model, index, components);
+        for (std::size_t i = 0; i < c.size(); i += std::size_t(components))
+            data.attributes.colors.emplace_back(c[i], c[i + 1], c[i + 2], components == 4 ? c[i + 3] : 1.0f);
+        check(data.attributes.colors.size(), "COLOR_0");
+    }
+}
+
+/// The encoded bytes of the images embedded in a glTF (buffer views, data: URIs), by image index; the
+/// images in files of their own are left to the texture system.
+struct EmbeddedImages {
+    std::map<int, std::shared_ptr<const std::vector<unsigned char>>> bytes;
+};
+
+bool keepEmbeddedImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int, const unsigned char* data, int size,
+                       void* user) {
+    // A file's own image has its uri kept; buffer views and data: URIs have none
+    if (image->uri.empty()) static_cast<EmbeddedImages*>(user)->bytes[index] = std::make_shared<std::vector<unsigned char>>(data, data + size);
+    return true;
+}
+
+TextureWrap wrapOf(int mode) {
+    if (mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return TextureWrap::Clamp;
+    if (mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return TextureWrap::Mirror;
+    return TextureWrap::Repeat;
+}
+
+/// The texture a material's texture info names (index, texCoord, KHR_texture_transform), or nullopt
+/// when it names none. Files must exist (MissingInput); embedded images carry their bytes.
+template <typename Info>
+std::optional<TextureRef> textureOf(const std::string& path, const tinygltf::Model& model, const EmbeddedImages& embedded, const Info& info,
+                                    TextureColorSpace space, const std::string& what) {
+    if (info.index < 0) return std::nullopt;
+    if (std::size_t(info.index) >= model.textures.size()) fail(path, what + " names texture " + std::to_string(info.index) + ", which does not exist");
+    const tinygltf::Texture& texture = model.textures[std::size_t(info.index)];
+    if (texture.source < 0 || std::size_t(texture.source) >= model.images.size()) fail(path, what + ": texture " + std::to_string(info.index) + " has no image");
+    const tinygltf::Image& image = model.images[std::size_t(texture.source)];
+    TextureRef ref;
+    ref.colorSpace = space;
+    ref.texCoord = info.texCoord;
+    if (ref.texCoord < 0 || ref.texCoord > 1) fail(path, what + ": texCoord " + std::to_string(info.texCoord) + " (only sets 0 and 1 are read)");
+    const std::string imageName = "image " + std::to_string(texture.source);
+    if (!image.uri.empty()) {
+        ref.path = resolveModelTexture(path, image.uri);
+        ref.where = path + ": " + imageName + " '" + image.uri + "'";
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(ref.path, ec)) throw Error(ErrorKind::MissingInput, ref.where + ": no such file");
+    } else {
+        const auto found = embedded.bytes.find(texture.source);
+        if (found == embedded.bytes.end()) fail(path, imageName + " has no data");
+        ref.bytes = found->second;
+        const std::vector<unsigned char>& b = *ref.bytes;
+        const bool jpeg = b.size() > 2 && b[0] == 0xFF && b[1] == 0xD8;
+        ref.path = path + "#image" + std::to_string(texture.source) + (jpeg ? ".jpg" : ".png");
+        ref.where = path + ": " + imageName;
+    }
+    if (texture.sampler >= 0 && std::size_t(texture.sampler) < model.samplers.size()) {
+        ref.wrapS = wrapOf(model.samplers[std::size_t(texture.sampler)].wrapS);
+        ref.wrapT = wrapOf(model.samplers[std::size_t(texture.sampler)].wrapT);
+    }
+    const auto transform = info.extensions.find("KHR_texture_transform");
+    if (transform != info.extensions.end()) {
+        const tinygltf::Value& t = transform->second;
+        auto pair = [&](const char* key, glm::dvec2& out) {
+            if (!t.Has(key)) return;
+            const tinygltf::Value& v = t.Get(key);
+            if (v.IsArray() && v.ArrayLen() == 2 && v.Get(0).IsNumber() && v.Get(1).IsNumber()) out = {v.Get(0).GetNumberAsDouble(), v.Get(1).GetNumberAsDouble()};
+        };
+        pair("offset", ref.transform.offset);
+        pair("scale", ref.transform.scale);
+        if (t.Has("rotation") && t.Get("rotation").IsNumber()) ref.transform.rotation = t.Get("rotation").GetNumberAsDouble();
+        if (t.Has("texCoord") && t.Get("texCoord").IsInt()) ref.texCoord = std::clamp(t.Get("texCoord").GetNumberAsInt(), 0, 1);
+    }
+    return ref;
+}
+
 std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model& m, int index) {
     const tinygltf::Accessor& a = m.accessors.at(std::size_t(index));
     const tinygltf::BufferView& view = m.bufferViews.at(std::size_t(a.bufferView));
@@ -136,6 +268,8 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
     if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
+    EmbeddedImages embedded;
+    reader.SetImageLoader(keepEmbeddedImage, &embedded);  // images are decoded by the texture system, not here
     std::string err, warn;
     const bool binary = fs::path(path).extension() == ".glb";
     if (!(binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path)))
@@ -187,6 +321,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
                     for (std::size_t i = 0; i < n3.size(); i += 3) data->normals.push_back(glm::normalize(glm::vec3(n3[i], n3[i + 1], n3[i + 2])));
                     if (data->normals.size() != data->positions.size()) fail(path, "a primitive's normals and positions differ in count");
                 }
+                readAttributes(path, model, prim, *data);
                 if (prim.indices >= 0) data->indices = readIndices(path, model, prim.indices);
                 else for (unsigned i = 0; i < data->positions.size(); ++i) data->indices.push_back(i);
                 for (unsigned i : data->indices)
@@ -204,6 +339,17 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             part.parent = objectOfNode[int(n)];
             if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
                 const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
+                const std::string what = "material " + std::to_string(prim.material);
+                if (auto base = textureOf(path, model, embedded, pbr.baseColorTexture, TextureColorSpace::Srgb, what + " baseColorTexture"))
+                    part.material.textures.params.push_back({"color", *base});
+                const tinygltf::Material& material = model.materials[std::size_t(prim.material)];
+                if (auto normal = textureOf(path, model, embedded, material.normalTexture, TextureColorSpace::Linear, what + " normalTexture"))
+                    part.material.textures.normalMap = NormalMap{*normal, material.normalTexture.scale};
+                if (pbr.metallicFactor >= 0.5)
+                    if (auto mr = textureOf(path, model, embedded, pbr.metallicRoughnessTexture, TextureColorSpace::Linear, what + " metallicRoughnessTexture")) {
+                        mr->channel = 1;  // roughness is G (metallic, B, chose the kind)
+                        part.material.textures.params.push_back({"roughness", *mr});
+                    }
                 const glm::dvec3 base(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
                 if (pbr.metallicFactor >= 0.5) {
                     materials::Metal metal;

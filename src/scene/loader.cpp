@@ -83,6 +83,11 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (const Node* n = map.get("filter"))
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
     if (const Node* n = map.get("exposure")) r.exposure = number(L, *n, map.path("exposure"));
+    if (const Node* n = map.get("textures")) r.textures = boolean(L, *n, map.path("textures"));
+    if (const Node* n = map.get("texture_cache_mb")) {
+        r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));
+        if (!(r.textureCacheMb >= 1)) L.fail(*n, map.path("texture_cache_mb"), "expected a cache size of at least 1 MiB, got " + n->text);
+    }
     map.finish();
 }
 
@@ -91,7 +96,8 @@ MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& 
     MaterialDesc m;
     m.name = name;
     if (const Node* n = map.get("type")) m.kind = kindOf<materials::MaterialKinds::Desc>(L, *n, map.path("type"), "material type");
-    std::visit([&](auto& kind) { readParams(L, map, kind); }, m.kind);
+    std::visit([&](auto& kind) { readParams(L, map, kind, &m.textures); }, m.kind);
+    if (const Node* n = map.get("normal_map")) m.textures.normalMap = readNormalMap(L, *n, map.path("normal_map"));
     map.finish();
     return m;
 }
@@ -225,7 +231,10 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
-    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh && mesh->defaultColor) *o.material.color() = ColorChannel(*mesh->defaultColor);
+    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh && mesh->defaultColor) {
+        *o.material.color() = ColorChannel(*mesh->defaultColor);
+        o.material.textures = mesh->defaultTextures;
+    }
     optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) {
         ColorChannel* color = o.material.color();
         if (!color) L.fail(n, p, "a " + std::string(kindName(o.material.kind)) + " material has no colour to override");

@@ -282,7 +282,7 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     if (!parsed) fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
     std::string().swap(text);
 
-    const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3;
+    const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3, texcoordCount = attrib.texcoords.size() / 2;
     for (std::size_t v = 0; v < vertexCount; ++v)
         if (!finite({attrib.vertices[3 * v], attrib.vertices[3 * v + 1], attrib.vertices[3 * v + 2]}))
             fail(path, "vertex " + std::to_string(v + 1) + " has a coordinate that is not a finite number");
@@ -296,13 +296,14 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     // The triangles kept (degenerate ones dropped): per corner its position and file normal (-1: none),
     // per triangle its smoothing group and its normal times twice its area
     auto mesh = std::make_shared<MeshData>();
-    std::vector<int> cornerPosition, cornerNormal;
+    std::vector<int> cornerPosition, cornerNormal, cornerTexcoord;
     std::vector<unsigned> groupOf;
     std::vector<glm::vec3> areaNormal;
     std::size_t faces = 0;
     for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
     cornerPosition.reserve(3 * faces);
     cornerNormal.reserve(3 * faces);
+    if (texcoordCount > 0) cornerTexcoord.reserve(3 * faces);
     groupOf.reserve(faces);
     areaNormal.reserve(faces);
     std::vector<std::size_t> materialUse(materials.size(), 0);
@@ -322,6 +323,10 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
                                    " is out of range (the file has " + std::to_string(normalCount) + " normals)");
                 if (idx.normal_index < -1)
                     fail(path, "triangle " + std::to_string(face + 1) + ": normal index " + std::to_string(idx.normal_index) + " is out of range");
+                if (idx.texcoord_index < -1 || (idx.texcoord_index >= 0 && std::size_t(idx.texcoord_index) >= texcoordCount))
+                    fail(path, "triangle " + std::to_string(face + 1) + ": texture coordinate index " +
+                                   std::to_string(idx.texcoord_index < 0 ? idx.texcoord_index : idx.texcoord_index + 1) +
+                                   " is out of range (the file has " + std::to_string(texcoordCount) + " texture coordinates)");
                 positions[k] = idx.vertex_index;
             }
             const glm::vec3 a = position(positions[0]), b = position(positions[1]), c = position(positions[2]);
@@ -333,6 +338,7 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             for (int k = 0; k < 3; ++k) {
                 cornerPosition.push_back(positions[k]);
                 cornerNormal.push_back(m.indices[3 * f + std::size_t(k)].normal_index);
+                if (texcoordCount > 0) cornerTexcoord.push_back(m.indices[3 * f + std::size_t(k)].texcoord_index);
             }
             groupOf.push_back(f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0);
             areaNormal.push_back(n);
@@ -377,13 +383,22 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         bool operator<(const Neighbour& o) const { return position != o.position ? position < o.position : outgoing < o.outgoing; }
     };
     std::vector<Neighbour> edges;
-    std::vector<unsigned> parent, vertexOfRoot;
+    std::vector<unsigned> parent;
     std::vector<glm::vec3> sum;
-    std::vector<std::pair<int, unsigned>> withNormal;  // (file normal, slot)
-    constexpr unsigned kNone = ~0u;
-    auto addVertex = [&](int p, const glm::vec3& n) {
+    std::vector<std::pair<std::pair<int, int>, unsigned>> withNormal;  // ((file normal, texture coordinate), slot)
+    struct FanVertex {
+        unsigned root;
+        int texcoord;
+        unsigned vertex;
+    };
+    std::vector<FanVertex> fanVertices;  // a smooth fan's vertex per texture coordinate (UV seams split it)
+    // Texture coordinates per corner (-1: none), flipped to glTF's convention (v down the image)
+    auto texcoordOf = [&](unsigned corner) { return cornerTexcoord.empty() ? -1 : cornerTexcoord[corner]; };
+    auto addVertex = [&](int p, const glm::vec3& n, int texcoord) {
         mesh->positions.push_back(position(p));
         mesh->normals.push_back(n);
+        if (texcoordCount > 0)
+            mesh->attributes.uv[0].push_back(texcoord < 0 ? glm::vec2(0) : glm::vec2(attrib.texcoords[2 * std::size_t(texcoord)], 1 - attrib.texcoords[2 * std::size_t(texcoord) + 1]));
         return unsigned(mesh->positions.size() - 1);
     };
     for (std::size_t v = 0; v < vertexCount; ++v) {
@@ -397,7 +412,7 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         withNormal.clear();
         for (unsigned i = 0; i < count; ++i) {
             const unsigned c = corners[i], t = c / 3, k = c % 3;
-            if (cornerNormal[c] >= 0) withNormal.push_back({cornerNormal[c], i});
+            if (cornerNormal[c] >= 0) withNormal.push_back({{cornerNormal[c], texcoordOf(c)}, i});
             const bool joinable = cornerNormal[c] < 0 && smoothFace(t);
             edges.push_back({cornerPosition[3 * t + (k + 1) % 3], true, joinable, i});
             edges.push_back({cornerPosition[3 * t + (k + 2) % 3], false, joinable, i});
@@ -418,11 +433,11 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         for (std::size_t w = 0; w < withNormal.size(); ++w) {
             const unsigned vertex = w > 0 && withNormal[w].first == withNormal[w - 1].first
                                         ? mesh->indices[corners[withNormal[w - 1].second]]
-                                        : addVertex(int(v), glm::normalize(normal(withNormal[w].first)));
+                                        : addVertex(int(v), glm::normalize(normal(withNormal[w].first.first)), withNormal[w].first.second);
             mesh->indices[corners[withNormal[w].second]] = vertex;
         }
         sum.assign(count, glm::vec3(0));
-        vertexOfRoot.assign(count, kNone);
+        fanVertices.clear();
         for (unsigned i = 0; i < count; ++i)
             if (cornerNormal[corners[i]] < 0) sum[root(parent, i)] += areaNormal[corners[i] / 3];
         for (unsigned i = 0; i < count; ++i) {
@@ -431,11 +446,16 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             const unsigned r = root(parent, i);
             const float length = glm::length(sum[r]);
             if (!(length > 0)) {
-                mesh->indices[c] = addVertex(int(v), unitNormal[c / 3]);  // the fan's normals cancel out
+                mesh->indices[c] = addVertex(int(v), unitNormal[c / 3], texcoordOf(c));  // the fan's normals cancel out
                 continue;
             }
-            if (vertexOfRoot[r] == kNone) vertexOfRoot[r] = addVertex(int(v), sum[r] / length);
-            mesh->indices[c] = vertexOfRoot[r];
+            const auto found = std::find_if(fanVertices.begin(), fanVertices.end(), [&](const FanVertex& f) { return f.root == r && f.texcoord == texcoordOf(c); });
+            if (found != fanVertices.end()) {
+                mesh->indices[c] = found->vertex;
+                continue;
+            }
+            fanVertices.push_back({r, texcoordOf(c), addVertex(int(v), sum[r] / length, texcoordOf(c))});
+            mesh->indices[c] = fanVertices.back().vertex;
         }
     }
     // A zero-length file normal: the face's
@@ -448,6 +468,28 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     if (most != materialUse.end() && *most > 0) {
         const tinyobj::material_t& mat = materials[std::size_t(most - materialUse.begin())];
         mesh->defaultColor = glm::dvec3(mat.diffuse[0], mat.diffuse[1], mat.diffuse[2]);
+        if (!mat.diffuse_texname.empty()) {
+            TexturedParam texture{"color", {}};
+            texture.texture.path = resolveModelTexture(path, mat.diffuse_texname);
+            texture.texture.where = path + ": material '" + mat.name + "' map_Kd " + mat.diffuse_texname;
+            std::error_code ec;
+            if (!fs::is_regular_file(texture.texture.path, ec)) throw Error(ErrorKind::MissingInput, texture.texture.where + ": no such file");
+            mesh->defaultTextures.params.push_back(texture);
+        }
+        // `norm` is a tangent-space normal map; so is `bump` here, as Blender's exporter writes its normal
+        // maps there (a true height map read this way shades wrongly: convert it to a normal map)
+        const std::string& normalName = !mat.normal_texname.empty() ? mat.normal_texname : mat.bump_texname;
+        if (!normalName.empty()) {
+            NormalMap map;
+            map.texture.path = resolveModelTexture(path, normalName);
+            map.texture.colorSpace = TextureColorSpace::Linear;
+            map.texture.where = path + ": material '" + mat.name + "' " + (mat.normal_texname.empty() ? "bump " : "norm ") + normalName;
+            const float bm = mat.normal_texname.empty() ? mat.bump_texopt.bump_multiplier : mat.normal_texopt.bump_multiplier;
+            map.scale = bm > 0 ? double(bm) : 1.0;
+            std::error_code ec;
+            if (!fs::is_regular_file(map.texture.path, ec)) throw Error(ErrorKind::MissingInput, map.texture.where + ": no such file");
+            mesh->defaultTextures.normalMap = map;
+        }
     }
     report.finish();
     return mesh;

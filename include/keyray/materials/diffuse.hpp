@@ -20,6 +20,7 @@ struct Diffuse {
         glm::dvec3 emission() const { return glm::dvec3(0); }
     };
     State evaluate(double t) const { return {color.value(t)}; }
+    static constexpr auto textureSlots() { return std::make_tuple(scene::textureSlot("color", &State::color)); }
 
     class Bsdf {
     public:

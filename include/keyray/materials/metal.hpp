@@ -27,6 +27,9 @@ struct Metal {
         glm::dvec3 emission() const { return glm::dvec3(0); }
     };
     State evaluate(double t) const { return {color.value(t), roughness.value(t)}; }
+    static constexpr auto textureSlots() {
+        return std::make_tuple(scene::textureSlot("color", &State::color), scene::textureSlot("roughness", &State::roughness));
+    }
 
     class Bsdf {
     public:

@@ -6,6 +6,7 @@
 #include <keyray/render/lights.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/render/sampling.hpp>
+#include <keyray/render/texturing.hpp>
 
 #include <cstdint>
 
@@ -41,6 +42,10 @@ class PathTracer {
 public:
     PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces)
         : scene_(scene), lights_(lights), frame_(frame), maxBounces_(maxBounces) {}
+    /// With the objects' textures, looked up over the camera's pixel footprint at each hit.
+    PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces,
+               const SceneTextures& textures, const CameraFootprint& footprint)
+        : scene_(scene), lights_(lights), frame_(frame), maxBounces_(maxBounces), textures_(&textures), footprint_(&footprint) {}
 
     /// Radiance arriving at origin from direction (unit). Rays of non-finite origin or direction are
     /// never traced: the result is then NaN, for the caller to drop. With \p primary, the first hit
@@ -53,6 +58,8 @@ private:
     const LightSet& lights_;
     const scene::FrameSnapshot& frame_;
     int maxBounces_;
+    const SceneTextures* textures_ = nullptr;
+    const CameraFootprint* footprint_ = nullptr;
 };
 
 }  // namespace keyray::render

@@ -60,6 +60,14 @@ struct SurfaceHit {
     unsigned instance;
     unsigned primitive;
     bool twoSided;
+    // Texturing: the shape's UV sets (zero where it has none), the world-space derivatives of the
+    // position along set 0 (zero where it has no UVs), and the vertex colour (1 where it has none)
+    glm::vec2 uv[2];
+    glm::vec3 dpdu, dpdv;
+    glm::vec4 color;
+    /// World-space unit tangent for normal maps (xyz; zero where the shape has no UVs) and its
+    /// handedness w: bitangent = w cross(shading normal, tangent)
+    glm::vec4 tangent;
 };
 
 struct UpdateStats {

@@ -22,6 +22,7 @@ struct RenderSettingsOverride {
     /// Embree's instruction set ("sse4.2", "avx2", "avx512"; empty: the best the processor has). The
     /// golden tests pin it: different ISAs hit slightly different triangles at edges.
     std::string embreeIsa;
+    bool noTextures = false;    ///< materials keep their factors (timing textured against untextured)
 };
 
 struct FrameStats {
@@ -60,6 +61,7 @@ private:
     std::uint64_t seed_;
     EmbreeDevice device_;  // after settings_: built from its ISA
     std::unique_ptr<RenderScene> renderScene_;
+    std::unique_ptr<SceneTextures> textures_;
 };
 
 }  // namespace keyray::render

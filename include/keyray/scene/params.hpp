@@ -92,6 +92,32 @@ constexpr Param<Owner, Vec2Channel> size2(std::string_view name, Vec2Channel Own
     return {name, ParamType::Size2, member, doc, range};
 }
 
+/// A member of a kind's State that an image texture may drive, by the parameter's scene-file name. A
+/// kind lists them in `static constexpr auto textureSlots()`; a kind without that list takes no
+/// textures. Per hit, the renderer multiplies the member by the texture's value there.
+template <typename State, typename T>
+struct TextureSlot {
+    std::string_view name;
+    T State::*member;
+};
+template <typename State, typename T>
+constexpr TextureSlot<State, T> textureSlot(std::string_view name, T State::*member) {
+    return {name, member};
+}
+
+namespace detail {
+template <typename K, typename = void>
+struct HasTextureSlots : std::false_type {};
+template <typename K>
+struct HasTextureSlots<K, std::void_t<decltype(K::textureSlots())>> : std::true_type {};
+}  // namespace detail
+
+/// Calls \p f(slot) for every texture slot of \p Kind (none for kinds without textureSlots()).
+template <typename Kind, typename F>
+void forEachTextureSlot(F&& f) {
+    if constexpr (detail::HasTextureSlots<Kind>::value) std::apply([&](const auto&... s) { (f(s), ...); }, Kind::textureSlots());
+}
+
 /// Whether \p kind has a Target parameter that is set (it then replaces the Direction parameter).
 template <typename Kind>
 bool hasTarget(const Kind& kind) {

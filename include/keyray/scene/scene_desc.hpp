@@ -8,6 +8,7 @@
 #include <keyray/environments/registry.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
+#include <keyray/scene/textures.hpp>
 #include <keyray/shapes/registry.hpp>
 
 #include <glm/vec3.hpp>
@@ -44,6 +45,10 @@ struct RenderSettings {
     PixelFilter filter = PixelFilter::Gaussian;
     /// Exposure in stops, applied before the PNG tone curve.
     double exposure = 0;
+    /// Image textures on (false: every material keeps its factors, as if untextured).
+    bool textures = true;
+    /// The texture cache's limit in MiB: tiles beyond it are dropped and read again when needed.
+    double textureCacheMb = 256;
 
     /// Seconds from the first frame to \p frame (fractional frames allowed).
     double timeOfFrame(double frame) const { return (frame - firstFrame) / fps; }
@@ -120,6 +125,7 @@ struct ShapeDesc {
 struct MaterialDesc {
     std::string name;
     materials::MaterialKinds::Desc kind;  ///< default: diffuse
+    MaterialTextures textures;            ///< parameters driven by image textures, and a normal map
 
     /// The kind's parameters, when it is \p K.
     template <typename K>

@@ -4,9 +4,12 @@
 /// mesh or analytic sphere a shape is rendered as (its prototype), and small tessellation helpers.
 
 #include <keyray/core/math.hpp>
+#include <keyray/scene/textures.hpp>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <cmath>
 #include <cstddef>
@@ -17,15 +20,34 @@
 
 namespace keyray::shapes {
 
+/// Texture coordinates, tangents and colours per vertex, each empty (the file has none) or one per
+/// vertex. UVs are in glTF's convention: (0, 0) is the image's top-left corner, v goes down (an OBJ's
+/// `vt` is flipped when read).
+struct VertexAttributes {
+    std::vector<glm::vec2> uv[2];     ///< sets 0 and 1 (glTF TEXCOORD_0, TEXCOORD_1; OBJ vt is set 0)
+    std::vector<glm::vec4> tangents;  ///< xyz unit, w = +1 or -1: bitangent = w cross(normal, tangent)
+    std::vector<glm::vec4> colors;    ///< linear RGBA (glTF COLOR_0), multiplying the base colour
+    bool empty() const { return uv[0].empty() && uv[1].empty() && tangents.empty() && colors.empty(); }
+    /// Appends vertex \p i of \p from (for each attribute \p from has).
+    void appendFrom(const VertexAttributes& from, std::size_t i) {
+        for (int s = 0; s < 2; ++s)
+            if (!from.uv[s].empty()) uv[s].push_back(from.uv[s][i]);
+        if (!from.tangents.empty()) tangents.push_back(from.tangents[i]);
+        if (!from.colors.empty()) colors.push_back(from.colors[i]);
+    }
+};
+
 /// Triangles of a mesh file in object space, checked when loaded (indices in range, numbers finite, no
 /// degenerate triangles). Shared by every object that uses the same file.
 struct MeshData {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;  ///< per vertex, unit; empty: flat shading
     std::vector<unsigned> indices;   ///< three per triangle
+    VertexAttributes attributes;     ///< per vertex, each empty or one per position
     bool twoSided = false;           ///< an open surface, shaded from both sides
     std::size_t droppedTriangles = 0;  ///< degenerate triangles left out when the file was read
     std::optional<glm::dvec3> defaultColor;  ///< the file's own diffuse colour (an OBJ's .mtl), if any
+    scene::MaterialTextures defaultTextures;  ///< the file's own textures (an OBJ's map_Kd, ...), if any
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
@@ -33,6 +55,7 @@ struct TriangleMesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals;      ///< per vertex, unit
     std::vector<unsigned> indices;       ///< three per triangle
+    VertexAttributes attributes;         ///< per vertex, each empty or one per position
     bool twoSided = false;               ///< open surfaces (plane, quad, disk) are seen from both sides
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
@@ -87,6 +110,7 @@ inline TriangleMesh quadMesh(float sx, float sz) {
     TriangleMesh m;
     const float x = sx / 2, z = sz / 2;
     addQuad(m, {-x, 0, -z}, {-x, 0, z}, {x, 0, z}, {x, 0, -z}, {0, 1, 0});
+    m.attributes.uv[0] = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};  // u along +X, v along +Z
     m.twoSided = true;
     return m;
 }

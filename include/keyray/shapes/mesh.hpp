@@ -22,6 +22,7 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
     m.twoSided = data.twoSided;
     if (data.normals.size() == data.positions.size()) {
         m.normals = data.normals;
+        m.attributes = data.attributes;
     } else {
         m.positions.clear();
         m.indices.clear();
@@ -29,10 +30,11 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
             const glm::vec3 a = data.positions[data.indices[3 * t]], b = data.positions[data.indices[3 * t + 1]],
                             c = data.positions[data.indices[3 * t + 2]];
             const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
-            for (const glm::vec3& v : {a, b, c}) {
+            for (int k = 0; k < 3; ++k) {
                 m.indices.push_back(unsigned(m.positions.size()));
-                m.positions.push_back(v);
+                m.positions.push_back(k == 0 ? a : k == 1 ? b : c);
                 m.normals.push_back(n);
+                m.attributes.appendFrom(data.attributes, data.indices[3 * t + std::size_t(k)]);
             }
         }
     }

@@ -1,0 +1,192 @@
+// Textures in the scene layer: the YAML texture mapping of a material parameter, its errors, the UV
+// transform, OBJ texture coordinates and map_Kd, and glTF's TEXCOORD_n, samplers, embedded images and
+// KHR_texture_transform.
+
+#include <keyray/core/error.hpp>
+#include <keyray/scene/loader.hpp>
+#include <keyray/scene/mesh_files.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace keyray::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Folder {
+    fs::path path = fs::temp_directory_path() / ("keyray-textures-" + std::to_string(::getpid()));
+    Folder() {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~Folder() { fs::remove_all(path); }
+    std::string write(const std::string& name, const std::string& text) const {
+        std::ofstream(path / name) << text;
+        return (path / name).string();
+    }
+};
+
+TEST(Textures, UvTransformIsTranslationRotationScaleOfTheSpec) {
+    UvTransform t;
+    t.scale = {2, 3};
+    t.offset = {0.5, 0.25};
+    EXPECT_EQ(t.apply({0.25, 0.5}), glm::dvec2(1.0, 1.75));
+    // KHR_texture_transform's rotation: a quarter turn takes u = 1 to v = -1 (the spec's matrix rows
+    // [cos, sin], [-sin, cos])
+    UvTransform r;
+    r.rotation = 3.14159265358979323846 / 2;
+    const glm::dvec2 turned = r.apply({1, 0});
+    EXPECT_NEAR(turned.x, 0, 1e-12);
+    EXPECT_NEAR(turned.y, -1, 1e-12);
+    EXPECT_NEAR(r.apply({0, 1}).x, 1, 1e-12);
+}
+
+TEST(Textures, AColourTakesATextureMappingWithItsOptions) {
+    Folder dir;
+    dir.write("wood.png", "");  // existence is all the loader checks
+    const SceneDesc scene = parseScene(R"(keyray: 1
+materials:
+  wood: {type: diffuse, color: {texture: wood.png, factor: [0.5, 0.5, 0.5], uv_scale: [2, 4], uv_offset: [0.1, 0.2], wrap: [clamp, mirror], uv_set: 1}}
+  rough: {type: metal, roughness: {texture: wood.png, channel: g}}
+objects:
+  - {name: a, shape: {type: plane}, material: wood}
+)", "scene.yaml", dir.path.string());
+    const MaterialDesc& wood = scene.materials[0];
+    ASSERT_EQ(wood.textures.params.size(), 1u);
+    const TexturedParam& p = wood.textures.params[0];
+    EXPECT_EQ(p.param, "color");
+    EXPECT_EQ(p.texture.path, (dir.path / "wood.png").string());
+    EXPECT_EQ(p.texture.colorSpace, TextureColorSpace::Srgb);
+    EXPECT_EQ(p.texture.wrapS, TextureWrap::Clamp);
+    EXPECT_EQ(p.texture.wrapT, TextureWrap::Mirror);
+    EXPECT_EQ(p.texture.texCoord, 1);
+    EXPECT_EQ(p.texture.transform.scale, glm::dvec2(2, 4));
+    EXPECT_EQ(p.texture.transform.offset, glm::dvec2(0.1, 0.2));
+    EXPECT_EQ(wood.as<materials::Diffuse>()->color.value(0), glm::dvec3(0.5));  // the factor
+    EXPECT_EQ(scene.objects[0].material.textures.params.size(), 1u);           // objects hold copies
+    // A number is data (linear), its factor 1 when none is given, from the channel asked for
+    const MaterialDesc& rough = scene.materials[1];
+    ASSERT_EQ(rough.textures.params.size(), 1u);
+    EXPECT_EQ(rough.textures.params[0].param, "roughness");
+    EXPECT_EQ(rough.textures.params[0].texture.colorSpace, TextureColorSpace::Linear);
+    EXPECT_EQ(rough.textures.params[0].texture.channel, 1);
+    EXPECT_EQ(rough.as<materials::Metal>()->roughness.value(0), 1.0);
+}
+
+TEST(Textures, ErrorsAreLocated) {
+    Folder dir;
+    dir.write("t.png", "");
+    auto message = [&](const std::string& yaml) -> std::pair<std::string, ErrorKind> {
+        try {
+            parseScene("keyray: 1\nmaterials:\n" + yaml, "scene.yaml", dir.path.string());
+        } catch (const Error& e) {
+            return {e.what(), e.kind()};
+        }
+        return {"no error", ErrorKind::Internal};
+    };
+    EXPECT_EQ(message("  m: {color: {texture: missing.png}}\n"),
+              std::make_pair(std::string("scene.yaml:3:24: materials.m.color.texture: missing.png: no such file"), ErrorKind::MissingInput));
+    EXPECT_EQ(message("  m: {type: glass, ior: {texture: t.png}}\n"),
+              std::make_pair(std::string("scene.yaml:3:25: materials.m.ior: a glass material's 'ior' takes no texture"), ErrorKind::Data));
+    EXPECT_EQ(message("  m: {color: {texture: t.png, wrap: loop}}\n"),
+              std::make_pair(std::string("scene.yaml:3:37: materials.m.color.wrap: unknown wrap mode 'loop'; expected one of repeat, clamp, "
+                                         "mirror, black"),
+                             ErrorKind::Data));
+    EXPECT_EQ(message("  m: {color: {texture: t.png, uv_set: 2}}\n"),
+              std::make_pair(std::string("scene.yaml:3:39: materials.m.color.uv_set: expected UV set 0 or 1, got 2"), ErrorKind::Data));
+    EXPECT_EQ(message("  m: {color: {texture: t.png, channel: g}}\n"),
+              std::make_pair(std::string("scene.yaml:3:40: materials.m.color.channel: a colour takes the texture's r, g and b: 'channel' is "
+                                         "for numbers"),
+                             ErrorKind::Data));
+    EXPECT_EQ(message("  m: {color: {texture: t.png, factor: [1, 2]}}\n"),
+              std::make_pair(std::string("scene.yaml:3:39: materials.m.color.factor: expected a list of 3 numbers, got 2"), ErrorKind::Data));
+}
+
+TEST(Textures, ObjTextureCoordinatesAreFlippedToGltfsConventionAndSplitAtSeams) {
+    Folder dir;
+    dir.write("t.mtl", "newmtl painted\nKd 1 1 1\nmap_Kd paint.png\n");
+    dir.write("paint.png", "");
+    // Two triangles sharing an edge, smooth, with a UV seam along it at vertex 2 only
+    const std::string obj = dir.write("t.obj", "mtllib t.mtl\nusemtl painted\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                               "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\ns 1\nf 1/1 2/2 3/3\nf 1/1 3/5 4/4\n");
+    const auto mesh = loadObj(obj);
+    ASSERT_EQ(mesh->attributes.uv[0].size(), mesh->positions.size());
+    EXPECT_EQ(mesh->positions.size(), 5u);  // vertex 3 is split by its two texture coordinates
+    for (std::size_t c = 0; c < mesh->indices.size(); ++c) {
+        const glm::vec3 p = mesh->positions[mesh->indices[c]];
+        const glm::vec2 uv = mesh->attributes.uv[0][mesh->indices[c]];
+        if (p == glm::vec3(1, 0, 0)) {
+            EXPECT_EQ(uv, glm::vec2(1, 1));  // vt 1 0, v flipped
+        }
+        if (p == glm::vec3(0, 1, 0)) {
+            EXPECT_EQ(uv, glm::vec2(0, 0));  // vt 0 1
+        }
+    }
+    // The split vertex keeps one smooth normal on both sides of the seam
+    EXPECT_EQ(mesh->normals[mesh->indices[2]], mesh->normals[mesh->indices[4]]);
+    ASSERT_EQ(mesh->defaultTextures.params.size(), 1u);
+    EXPECT_EQ(mesh->defaultTextures.params[0].param, "color");
+    EXPECT_EQ(mesh->defaultTextures.params[0].texture.path, (dir.path / "paint.png").string());
+    // An object using the file without a material of its own gets the texture
+    const SceneDesc scene = parseScene("keyray: 1\nobjects:\n  - {name: m, shape: {type: mesh, file: t.obj}}\n", "scene.yaml", dir.path.string());
+    EXPECT_EQ(scene.objects[0].material.textures.params.size(), 1u);
+}
+
+TEST(Textures, ObjMissingMapKdAndBadTextureIndexAreErrors) {
+    Folder dir;
+    dir.write("t.mtl", "newmtl painted\nmap_Kd gone.png\n");
+    const std::string obj = dir.write("t.obj", "mtllib t.mtl\nusemtl painted\nv 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nf 1/1 2/1 3/1\n");
+    try {
+        loadObj(obj);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::MissingInput);
+        EXPECT_EQ(std::string(e.what()), obj + ": material 'painted' map_Kd gone.png: no such file");
+    }
+    const std::string bad = dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
+    try {
+        loadObj(bad);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Data);
+        EXPECT_EQ(std::string(e.what()), bad + ": triangle 1: texture coordinate index 2 is out of range (the file has 1 texture coordinates)");
+    }
+}
+
+TEST(Textures, GltfTexCoordsSamplersAndEmbeddedImagesOfTheUvTestModel) {
+    const std::string model = std::string(KEYRAY_SOURCE_DIR) + "/tests/render/golden/uv_orientation/TextureCoordinateTest.glb";
+    const SceneDesc scene = parseScene("keyray: 1\nobjects:\n  - {name: t, gltf: '" + model + "'}\n", "scene.yaml", "/");
+    int textured = 0;
+    for (const ObjectDesc& o : scene.objects) {
+        const auto mesh = o.shape.mesh();
+        if (!mesh || o.material.textures.params.empty()) continue;  // the back plane has no texture, nor UVs
+        ASSERT_EQ(mesh->attributes.uv[0].size(), mesh->positions.size()) << o.name;
+        for (const glm::vec2& uv : mesh->attributes.uv[0]) {
+            EXPECT_GE(uv.x, -1e-6f);
+            EXPECT_LE(uv.x, 1 + 1e-6f);
+            EXPECT_GE(uv.y, -1e-6f);
+            EXPECT_LE(uv.y, 1 + 1e-6f);
+        }
+        for (const TexturedParam& p : o.material.textures.params) {
+            ++textured;
+            EXPECT_EQ(p.param, "color");
+            ASSERT_TRUE(p.texture.bytes) << o.name;  // the GLB's own image, kept as its encoded bytes
+            EXPECT_EQ(p.texture.path, model + "#image0.png");
+            EXPECT_EQ(p.texture.colorSpace, TextureColorSpace::Srgb);
+        }
+    }
+    EXPECT_GT(textured, 0);
+}
+
+TEST(Textures, ModelTexturePathsResolveAgainstTheModelsFolderWithEscapesDecoded) {
+    EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "tex/red%20paint.png"), "/m/models/tex/red paint.png");
+    EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "../shared/a.png"), "/m/shared/a.png");
+    EXPECT_EQ(resolveModelTexture("car.obj", "a.png"), "a.png");
+}
+
+}  // namespace
+}  // namespace keyray::scene
