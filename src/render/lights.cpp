@@ -24,7 +24,7 @@ EmitterHit emitterHit(const SurfaceHit& hit) { return {hit.position, hit.geometr
 
 }  // namespace
 
-LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
+LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const SceneTextures* textures)
     : scene_(scene), emitterOf_(scene.instances().size(), -1), environment_(frame.environment) {
     // Delta lights: sampled, never hit
     for (const scene::LightState& light : frame.lights)
@@ -50,9 +50,44 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
                 },
                 frame.lights[std::size_t(instance.areaLight)]);
         } else {
-            const glm::dvec3 emitted = scene::emission(frame.objects[std::size_t(instance.object)].material);
+            const scene::MaterialState& material = frame.objects[std::size_t(instance.object)].material;
+            const glm::dvec3 emitted = scene::emission(material);
             if (!(glm::dot(emitted, glm::dvec3(1)) > 0)) continue;
             const Prototype& p = scene.prototype(instance.prototype);
+            if (textures && textures->textured(instance.object)) {
+                ObjectEmitter object{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided, &instance, &p, textures, &material, {}};
+                if (!p.sphere) {
+                    // Each triangle's power: its area times its mean emitted luminance, the texture read
+                    // at the centroid with a footprint as wide as the triangle's UVs
+                    const TriangleMesh& m = p.mesh;
+                    float total = 0;
+                    for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+                        const unsigned* v = &m.indices[3 * t];
+                        SurfaceHit centre{};
+                        RenderScene::surfaceUv(m, unsigned(t), 1.0f / 3, 1.0f / 3, centre.uv);
+                        centre.color = glm::vec4(1);
+                        if (!m.attributes.colors.empty())
+                            centre.color = (m.attributes.colors[v[0]] + m.attributes.colors[v[1]] + m.attributes.colors[v[2]]) / 3.0f;
+                        UvDerivatives d;
+                        if (!m.attributes.uv[0].empty()) {
+                            const glm::vec2 a = m.attributes.uv[0][v[0]], b = m.attributes.uv[0][v[1]], c = m.attributes.uv[0][v[2]];
+                            d.dudx = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
+                            d.dvdy = std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y});
+                        }
+                        scene::MaterialState local = material;
+                        textures->apply(instance.object, centre, d, local);
+                        const glm::dvec3 e = scene::emission(local);
+                        const float areaT = p.areaCdf[t] - (t ? p.areaCdf[t - 1] : 0);
+                        total += areaT * float(std::max(0.0, 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b));
+                        object.powerCdf.push_back(total);
+                    }
+                    if (!(total > 0)) continue;  // a texture that is black everywhere: no light
+                }
+                emitter.emplace(std::move(object));
+                emitterOf_[i] = int(lights_.size());
+                lights_.push_back(Entry{std::move(*emitter), int(i)});
+                continue;
+            }
             const glm::mat3 linear(instance.worldFromObject);
             const float sx = glm::length(linear[0]), sy = glm::length(linear[1]), sz = glm::length(linear[2]);
             const bool uniformScale = std::fabs(sx - sy) <= 1e-5f * sx && std::fabs(sx - sz) <= 1e-5f * sx &&
@@ -63,7 +98,7 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
                 // Still a sphere in the world: sample the cone it subtends, as for sphere lights
                 emitter.emplace(lights::SphereEmitter{glm::vec3(instance.worldFromObject[3]), glm::vec3(emitted), p.radius * sx});
             } else {
-                emitter.emplace(ObjectEmitter{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided, &instance, &p});
+                emitter.emplace(ObjectEmitter{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided, &instance, &p, nullptr, nullptr, {}});
             }
         }
         if (!emitter) continue;
@@ -93,7 +128,12 @@ glm::vec3 LightSet::emitted(const SurfaceHit& hit, const glm::vec3& direction) c
     const int index = emitterOf_[hit.instance];
     if (index < 0) return glm::vec3(0);
     const EmitterHit h = emitterHit(hit);
-    return std::visit([&](const auto& emitter) { return emitter.emitted(direction, h); }, lights_[std::size_t(index)].emitter);
+    const Emitter& e = lights_[std::size_t(index)].emitter;
+    if (const auto* object = std::get_if<ObjectEmitter>(&e); object && object->material) {
+        if (!(glm::dot(-direction, hit.geometricNormal) > 0 || object->twoSided)) return glm::vec3(0);
+        return object->radianceAt(hit.uv, hit.color);
+    }
+    return std::visit([&](const auto& emitter) { return emitter.emitted(direction, h); }, e);
 }
 
 float LightSet::pdfHit(const glm::vec3& p, const SurfaceHit& hit) const {
@@ -101,7 +141,34 @@ float LightSet::pdfHit(const glm::vec3& p, const SurfaceHit& hit) const {
     if (index < 0) return 0;
     const EmitterHit h = emitterHit(hit);
     const float select = selection();
-    return std::visit([&](const auto& emitter) { return emitter.pdfHit(p, h, select); }, lights_[std::size_t(index)].emitter);
+    const Emitter& e = lights_[std::size_t(index)].emitter;
+    if (const auto* object = std::get_if<ObjectEmitter>(&e); object && !object->powerCdf.empty()) {
+        // By power: the density of this hit's own triangle
+        const glm::vec3 d = hit.position - p;
+        const float d2 = glm::dot(d, d);
+        const float cosLight = std::fabs(glm::dot(d, hit.geometricNormal)) / std::sqrt(d2);
+        if (cosLight <= 0) return 0;
+        return select * object->objectAreaDensity(hit.primitive) / areaJacobian(*object->instance, hit.objectNormal) * d2 / cosLight;
+    }
+    return std::visit([&](const auto& emitter) { return emitter.pdfHit(p, h, select); }, e);
+}
+
+glm::vec3 LightSet::ObjectEmitter::radianceAt(const glm::vec2 uv[2], const glm::vec4& color) const {
+    if (!material) return radiance;
+    SurfaceHit point{};
+    point.uv[0] = uv[0];
+    point.uv[1] = uv[1];
+    point.color = color;
+    scene::MaterialState local = *material;
+    textures->apply(instance->object, point, {}, local);
+    return glm::vec3(scene::emission(local));
+}
+
+float LightSet::ObjectEmitter::objectAreaDensity(std::size_t t) const {
+    if (powerCdf.empty() || prototype->sphere) return 1 / area;
+    const float power = powerCdf[t] - (t ? powerCdf[t - 1] : 0);
+    const float areaT = prototype->areaCdf[t] - (t ? prototype->areaCdf[t - 1] : 0);
+    return areaT > 0 ? power / (powerCdf.back() * areaT) : 0;
 }
 
 // --- The emitters that are not light kinds ---
@@ -125,11 +192,13 @@ bool LightSet::ObjectEmitter::sample(const glm::vec3& p, const glm::vec3& /*n*/,
         objectNormal = uniformSphere(u);
         objectPoint = objectNormal * proto.radius;
     } else {
-        // Reuse u.x to choose the triangle, then stretch it back to [0, 1)
-        const float target = u.x * proto.areaCdf.back();
-        const auto it = std::upper_bound(proto.areaCdf.begin(), proto.areaCdf.end(), target);
-        const std::size_t t = std::min(std::size_t(it - proto.areaCdf.begin()), proto.areaCdf.size() - 1);
-        const float lo = t ? proto.areaCdf[t - 1] : 0, hi = proto.areaCdf[t];
+        // Reuse u.x to choose the triangle (by area, or by power when the emission is textured), then
+        // stretch it back to [0, 1)
+        const std::vector<float>& cdf = powerCdf.empty() ? proto.areaCdf : powerCdf;
+        const float target = u.x * cdf.back();
+        const auto it = std::upper_bound(cdf.begin(), cdf.end(), target);
+        const std::size_t t = std::min(std::size_t(it - cdf.begin()), cdf.size() - 1);
+        const float lo = t ? cdf[t - 1] : 0, hi = cdf[t];
         const float ux = hi > lo ? std::clamp((target - lo) / (hi - lo), 0.0f, 0.99999994f) : 0.5f;
         const glm::vec2 b = uniformTriangle({ux, u.y});
         const TriangleMesh& m = proto.mesh;
@@ -137,14 +206,29 @@ bool LightSet::ObjectEmitter::sample(const glm::vec3& p, const glm::vec3& /*n*/,
         objectPoint = (1 - b.x - b.y) * a + b.x * v1 + b.y * v2;
         objectNormal = glm::normalize(glm::cross(v1 - a, v2 - a));
         out.primitive = int(t);  // a mesh may hide its own triangles
+        if (material) {
+            glm::vec2 uv[2];
+            RenderScene::surfaceUv(m, unsigned(t), b.x, b.y, uv);
+            glm::vec4 color(1);
+            if (!m.attributes.colors.empty())
+                color = (1 - b.x - b.y) * m.attributes.colors[m.indices[3 * t]] + b.x * m.attributes.colors[m.indices[3 * t + 1]] +
+                        b.y * m.attributes.colors[m.indices[3 * t + 2]];
+            out.radiance = radianceAt(uv, color);
+        }
     }
     pointTowards(p, glm::vec3(instance->worldFromObject * glm::vec4(objectPoint, 1)), out);
     const glm::vec3 worldNormal = glm::normalize(instance->normalFromObject * objectNormal);
     float cosLight = glm::dot(-out.wi, worldNormal);
     if (twoSided) cosLight = std::fabs(cosLight);
     if (cosLight <= 0 || out.distance <= 0) return false;
-    const float pdfArea = 1 / (area * areaJacobian(*instance, objectNormal));
-    out.radiance = radiance;
+    const float pdfArea = powerCdf.empty() ? 1 / (area * areaJacobian(*instance, objectNormal))
+                                           : objectAreaDensity(std::size_t(out.primitive)) / areaJacobian(*instance, objectNormal);
+    if (!material) {
+        out.radiance = radiance;
+    } else if (proto.sphere) {
+        glm::vec2 uv[2] = {sphereUv(objectNormal), glm::vec2(0)};
+        out.radiance = radianceAt(uv, glm::vec4(1));
+    }
     out.pdf = select * pdfArea * out.distance * out.distance / cosLight;
     out.delta = false;
     return std::isfinite(out.pdf);

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 
@@ -127,6 +129,11 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
                                                                        3 * sizeof(unsigned), m.triangleCount()));
         std::copy(m.indices.begin(), m.indices.end(), indices);
     }
+    if (alphaFilters_ && !p.sphere) {
+        rtcSetGeometryUserData(geometry, this);
+        rtcSetGeometryIntersectFilterFunction(geometry, &RenderScene::alphaFilter);
+        rtcSetGeometryOccludedFilterFunction(geometry, &RenderScene::alphaFilter);
+    }
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(scene, geometry);
     rtcReleaseGeometry(geometry);
@@ -140,6 +147,8 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
 
 RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device) {
     const auto start = std::chrono::steady_clock::now();
+    for (const scene::ObjectDesc& object : scene.objects)
+        if (object.material.textures.alpha.mode != scene::AlphaMode::Opaque) alphaFilters_ = true;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         if (scene.objects[i].shape.isEmpty()) continue;  // a transform only
         Instance instance;
@@ -300,8 +309,7 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
         objectShading = glm::normalize(w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]]);
         hit.twoSided = m.twoSided;
         const shapes::VertexAttributes& a = m.attributes;
-        for (int s = 0; s < 2; ++s)
-            if (!a.uv[s].empty()) hit.uv[s] = w * a.uv[s][tri[0]] + u * a.uv[s][tri[1]] + v * a.uv[s][tri[2]];
+        surfaceUv(m, primitive, u, v, hit.uv);
         if (!a.colors.empty()) hit.color = w * a.colors[tri[0]] + u * a.colors[tri[1]] + v * a.colors[tri[2]];
         if (!a.tangents.empty()) {
             objectTangent = glm::vec3(w * a.tangents[tri[0]] + u * a.tangents[tri[1]] + v * a.tangents[tri[2]]);
@@ -315,10 +323,9 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
             hit.dpdv = linear * d.dpdv;
         }
     } else {
-        // Longitude and latitude: u once round the Y axis from +X towards -Z, v from the north pole down
         const glm::vec3 n = objectGeometric;
-        const float phi = std::atan2(-n.z, n.x), theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
-        hit.uv[0] = {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi), theta / kPi};
+        hit.uv[0] = sphereUv(n);
+        const float theta = hit.uv[0].y * kPi;
         const glm::mat3 linear(instance.worldFromObject);
         hit.dpdu = linear * (2 * kPi * p.radius * glm::vec3(n.z, 0, -n.x));
         const float sinTheta = std::sin(theta);
@@ -338,6 +345,61 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
         const glm::vec3 orthogonal = worldTangent - hit.shadingNormal * glm::dot(hit.shadingNormal, worldTangent);
         const float length = glm::length(orthogonal);
         if (length > 0 && std::isfinite(length)) hit.tangent = glm::vec4(orthogonal / length, instance.determinant < 0 ? -handedness : handedness);
+    }
+}
+
+glm::vec2 sphereUv(const glm::vec3& n) {
+    const float phi = std::atan2(-n.z, n.x), theta = std::acos(std::clamp(n.y, -1.0f, 1.0f));
+    return {(phi < 0 ? phi + 2 * kPi : phi) / (2 * kPi), theta / kPi};
+}
+
+void RenderScene::surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]) {
+    const unsigned* tri = &mesh.indices[3 * std::size_t(primitive)];
+    const float w = 1 - u - v;
+    for (int s = 0; s < 2; ++s) {
+        const std::vector<glm::vec2>& set = mesh.attributes.uv[s];
+        uv[s] = set.empty() ? glm::vec2(0) : w * set[tri[0]] + u * set[tri[1]] + v * set[tri[2]];
+    }
+}
+
+namespace {
+
+/// A number in [0, 1) from a ray and the triangle it hit: the same ray meeting the same triangle always
+/// draws the same number, whatever thread traces it, so stochastic transparency is deterministic
+float rayHash(float ox, float oy, float oz, float dx, float dy, float dz, unsigned instance, unsigned primitive) {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    auto mix = [&](std::uint64_t x) {
+        h ^= x + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+        h *= 0xbf58476d1ce4e5b9ull;
+        h ^= h >> 31;
+    };
+    for (float f : {ox, oy, oz, dx, dy, dz}) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &f, 4);
+        mix(bits);
+    }
+    mix((std::uint64_t(instance) << 32) | primitive);
+    return float(h >> 40) * (1.0f / 16777216.0f);
+}
+
+}  // namespace
+
+void RenderScene::alphaFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* self = static_cast<const RenderScene*>(args->geometryUserPtr);
+    if (!self->alpha_) return;
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const unsigned instanceIndex = RTCHitN_instID(args->hit, args->N, i, 0);
+        const Instance& instance = self->instances_[instanceIndex];
+        if (!self->alpha_->hasAlpha(instance.object)) continue;
+        const unsigned primitive = RTCHitN_primID(args->hit, args->N, i);
+        glm::vec2 uv[2];
+        surfaceUv(self->prototypes_[std::size_t(instance.prototype)].mesh, primitive, RTCHitN_u(args->hit, args->N, i),
+                  RTCHitN_v(args->hit, args->N, i), uv);
+        const float u = rayHash(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i),
+                                RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i),
+                                instanceIndex, primitive);
+        if (!self->alpha_->present(instance.object, uv, u)) args->valid[i] = 0;
     }
 }
 

@@ -41,7 +41,9 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
       device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
       renderScene_(std::make_unique<RenderScene>(scene, device_)),
-      textures_(std::make_unique<SceneTextures>(scene, scene.render.textures && !settings.noTextures, scene.render.textureCacheMb)) {}
+      textures_(std::make_unique<SceneTextures>(scene, scene.render.textures && !settings.noTextures, scene.render.textureCacheMb)) {
+    renderScene_->setAlpha(textures_.get());
+}
 
 Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress, const StopCheck& stop) {
     // Evaluate the animation and bring Embree to this frame
@@ -51,7 +53,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     stats.update = renderScene_->update(frame);
 
     start = std::chrono::steady_clock::now();
-    const LightSet lights(frame, *renderScene_);
+    const LightSet lights(frame, *renderScene_, textures_.get());
     const PinholeCamera camera(frame.camera, width_, height_);
     const CameraFootprint footprint(camera.origin(), 2 * std::tan(glm::radians(float(frame.camera.fovDegrees)) / 2) / float(height_), spp_);
     const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);

@@ -195,7 +195,8 @@ SceneTextures::SceneTextures(const scene::SceneDesc& scene, bool enabled, double
     : system_(std::make_unique<io::TextureSystem>(cacheMegabytes)),
       objects_(scene.objects.size()),
       normalMaps_(scene.objects.size()),
-      hasColors_(scene.objects.size(), 0) {
+      hasColors_(scene.objects.size(), 0),
+      alpha_(scene.objects.size()) {
     if (!enabled) return;
     std::map<std::string, io::TextureSystem::Handle> opened;
     auto open = [&](const scene::TextureRef& ref) {
@@ -216,10 +217,24 @@ SceneTextures::SceneTextures(const scene::SceneDesc& scene, bool enabled, double
             objects_[i].push_back({slot, open(param.texture), param.texture});
         }
         if (const auto& map = object.material.textures.normalMap) normalMaps_[i] = {{-1, open(map->texture), map->texture}, map->scale};
+        const scene::Alpha& alpha = object.material.textures.alpha;
+        AlphaBinding& a = alpha_[i];
+        a.mode = alpha.mode;
+        a.cutoff = float(alpha.cutoff);
+        a.factor = float(alpha.factor);
+        if (alpha.mode != scene::AlphaMode::Opaque && alpha.texture) a.texture = Binding{-1, open(*alpha.texture), *alpha.texture};
     }
 }
 
 SceneTextures::~SceneTextures() = default;
+
+bool SceneTextures::present(int object, const glm::vec2 uv[2], float u) const {
+    const AlphaBinding& a = alpha_[std::size_t(object)];
+    if (a.mode == scene::AlphaMode::Opaque) return true;
+    float alpha = a.factor;
+    if (a.texture) alpha *= lookupTexture(*system_, a.texture->handle, a.texture->ref, uv[a.texture->ref.texCoord], {})[a.texture->ref.channel];
+    return a.mode == scene::AlphaMode::Mask ? alpha >= a.cutoff : u < alpha;
+}
 
 bool SceneTextures::textured(int object) const {
     return object >= 0 && (!objects_[std::size_t(object)].empty() || hasColors_[std::size_t(object)] || normalMaps_[std::size_t(object)]);

@@ -3,6 +3,7 @@
 #include <keyray/anim/key_rules.hpp>
 #include <keyray/core/error.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 #include <optional>
@@ -278,6 +279,31 @@ NormalMap readNormalMap(const Loader& L, const Node& node, const std::string& pa
     const Node* unused = nullptr;
     map.texture = readTexture(L, node, path, "normal_map", ParamType::Vector, unused, &map.scale).texture;
     return map;
+}
+
+void readAlpha(const Loader& L, MapReader& map, Alpha& alpha) {
+    if (const Node* n = map.get("alpha_mode"))
+        alpha.mode = choice<AlphaMode>(L, *n, map.path("alpha_mode"), "alpha mode",
+                                       {{"opaque", AlphaMode::Opaque}, {"mask", AlphaMode::Mask}, {"blend", AlphaMode::Blend}});
+    auto unit = [&](const Node& n, const std::string& p) {
+        const double v = number(L, n, p);
+        if (!(v >= 0 && v <= 1)) L.fail(n, p, "expected a number in [0, 1], got " + n.text);
+        return v;
+    };
+    if (const Node* n = map.get("alpha_cutoff")) alpha.cutoff = unit(*n, map.path("alpha_cutoff"));
+    if (const Node* n = map.get("alpha")) {
+        const std::string p = map.path("alpha");
+        if (isTexture(*n)) {
+            const Node* factor = nullptr;
+            // The channel is the texture's alpha unless the mapping names another
+            const bool channelGiven = std::any_of(n->entries.begin(), n->entries.end(), [](const auto& e) { return e.first->text == "channel"; });
+            alpha.texture = readTexture(L, *n, p, "alpha", ParamType::Number, factor).texture;
+            if (!channelGiven) alpha.texture->channel = 3;
+            if (factor) alpha.factor = unit(*factor, p + ".factor");
+        } else {
+            alpha.factor = unit(*n, p);
+        }
+    }
 }
 
 void checkRange(const Loader& L, const Node& node, const std::string& path, const ScalarChannel& c, double lo, double hi,

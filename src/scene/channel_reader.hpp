@@ -58,6 +58,10 @@ TexturedParam readTexture(const Loader& L, const Node& node, const std::string& 
 /// a tangent-space normal map (linear data), its x and y scaled by `scale`.
 NormalMap readNormalMap(const Loader& L, const Node& node, const std::string& path);
 
+/// A material's `alpha_mode: opaque|mask|blend`, `alpha_cutoff` (mask) and `alpha` (a number in [0, 1],
+/// or a texture mapping whose `channel` defaults to `a`), read from \p map.
+void readAlpha(const Loader& L, MapReader& map, Alpha& alpha);
+
 /// Reads every parameter of a kind that \p map gives, from the kind's own parameter list. With
 /// \p textures, a parameter the kind lists in textureSlots() may be a texture mapping: its factor
 /// becomes the channel (1 when none is given) and the texture is added to \p textures.

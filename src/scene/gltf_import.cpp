@@ -340,8 +340,18 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
                 const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
                 const std::string what = "material " + std::to_string(prim.material);
-                if (auto base = textureOf(path, model, embedded, pbr.baseColorTexture, TextureColorSpace::Srgb, what + " baseColorTexture"))
-                    part.material.textures.params.push_back({"color", *base});
+                const auto baseTexture = textureOf(path, model, embedded, pbr.baseColorTexture, TextureColorSpace::Srgb, what + " baseColorTexture");
+                if (baseTexture) part.material.textures.params.push_back({"color", *baseTexture});
+                // Alpha: the base colour's A (factor x texture), used as alphaMode says
+                const std::string& alphaMode = model.materials[std::size_t(prim.material)].alphaMode;
+                Alpha& alpha = part.material.textures.alpha;
+                alpha.mode = alphaMode == "MASK" ? AlphaMode::Mask : alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
+                alpha.cutoff = model.materials[std::size_t(prim.material)].alphaCutoff;
+                alpha.factor = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+                if (baseTexture && alpha.mode != AlphaMode::Opaque) {
+                    alpha.texture = *baseTexture;
+                    alpha.texture->channel = 3;
+                }
                 const tinygltf::Material& material = model.materials[std::size_t(prim.material)];
                 if (auto normal = textureOf(path, model, embedded, material.normalTexture, TextureColorSpace::Linear, what + " normalTexture"))
                     part.material.textures.normalMap = NormalMap{*normal, material.normalTexture.scale};

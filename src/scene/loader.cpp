@@ -98,6 +98,7 @@ MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& 
     if (const Node* n = map.get("type")) m.kind = kindOf<materials::MaterialKinds::Desc>(L, *n, map.path("type"), "material type");
     std::visit([&](auto& kind) { readParams(L, map, kind, &m.textures); }, m.kind);
     if (const Node* n = map.get("normal_map")) m.textures.normalMap = readNormalMap(L, *n, map.path("normal_map"));
+    readAlpha(L, map, m.textures.alpha);
     map.finish();
     return m;
 }

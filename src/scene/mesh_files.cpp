@@ -476,6 +476,23 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             if (!fs::is_regular_file(texture.texture.path, ec)) throw Error(ErrorKind::MissingInput, texture.texture.where + ": no such file");
             mesh->defaultTextures.params.push_back(texture);
         }
+        // `map_d` makes a cut-out (alpha below 1/2 is not there); `d` < 1 (or `Tr` > 0) alone a uniform
+        // coverage, by stochastic transparency
+        if (!mat.alpha_texname.empty()) {
+            Alpha& alpha = mesh->defaultTextures.alpha;
+            alpha.mode = AlphaMode::Mask;
+            alpha.factor = std::clamp(double(mat.dissolve), 0.0, 1.0);
+            TextureRef ref;
+            ref.path = resolveModelTexture(path, mat.alpha_texname);
+            ref.colorSpace = TextureColorSpace::Linear;
+            ref.where = path + ": material '" + mat.name + "' map_d " + mat.alpha_texname;
+            std::error_code ec;
+            if (!fs::is_regular_file(ref.path, ec)) throw Error(ErrorKind::MissingInput, ref.where + ": no such file");
+            alpha.texture = ref;  // channel 0: map_d is a grey image
+        } else if (mat.dissolve < 1) {
+            mesh->defaultTextures.alpha.mode = AlphaMode::Blend;
+            mesh->defaultTextures.alpha.factor = std::clamp(double(mat.dissolve), 0.0, 1.0);
+        }
         // `norm` is a tangent-space normal map; so is `bump` here, as Blender's exporter writes its normal
         // maps there (a true height map read this way shades wrongly: convert it to a normal map)
         const std::string& normalName = !mat.normal_texname.empty() ? mat.normal_texname : mat.bump_texname;

@@ -168,6 +168,105 @@ TEST(Texturing, ANormalMapBendsTheShadingNormalInTheTangentFrame) {
     EXPECT_NEAR(glm::distance(hit.shadingNormal, glm::vec3(0, 1, 0)), 0, 1e-5f);
 }
 
+/// An RGBA PNG whose left half has alpha 0 and right half alpha 1 (colour white), 16 x 16.
+void writeHalfAlpha(const std::string& path) {
+    OIIO::ImageSpec spec(16, 16, 4, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::ImageBuf image(spec);
+    const float clear[4] = {1, 1, 1, 0}, solid[4] = {1, 1, 1, 1};
+    OIIO::ImageBufAlgo::fill(image, clear, OIIO::ROI(0, 8, 0, 16, 0, 1, 0, 4));
+    OIIO::ImageBufAlgo::fill(image, solid, OIIO::ROI(8, 16, 0, 16, 0, 1, 0, 4));
+    ASSERT_TRUE(image.write(path));
+}
+
+/// The mean of channel 0 over columns [x0, x1) of an image's middle row band.
+float meanRed(const OIIO::ImageBuf& image, int x0, int x1) {
+    double sum = 0;
+    int n = 0;
+    for (int y = image.spec().height / 4; y < 3 * image.spec().height / 4; ++y)
+        for (int x = x0; x < x1; ++x, ++n) sum += image.getchannel(x, y, 0, 0);
+    return float(sum / n);
+}
+
+TEST(Texturing, AMaskCutsOutCameraAndShadowRays) {
+    TempFolder dir("texturing-mask");
+    writeHalfAlpha(dir.file("half.png"));
+    // Camera rays: a black card over a white sky, its left half (u < 0.5, on the image's right) cut out
+    dir.write("camera.yaml", R"(keyray: 1
+render: {resolution: [32, 32], spp: 4, max_bounces: 0, seed: 1}
+camera: {position: [0, 4, 0.001], look_at: [0, 0, 0], up: [0, 0, 1], fov: 30}
+environment: {color: [1, 1, 1]}
+objects:
+  - {name: card, shape: {type: quad, size: 3}, material: {color: [0, 0, 0], alpha_mode: mask, alpha: {texture: half.png}}}
+)");
+    ASSERT_EQ(runCli({"render", dir.file("camera.yaml"), "-o", dir.file("camera_####.exr"), "--quiet"}).code, 0);
+    const OIIO::ImageBuf camera(dir.file("camera_0001.exr"));
+    EXPECT_NEAR(meanRed(camera, 20, 32), 1.0f, 1e-3f);  // the sky through the cut-out half
+    EXPECT_NEAR(meanRed(camera, 0, 12), 0.0f, 1e-3f);   // the card's solid half
+    // Shadow rays: the same card between a light straight above and a floor; a camera below the card
+    dir.write("shadow.yaml", R"(keyray: 1
+render: {resolution: [32, 32], spp: 4, max_bounces: 0, seed: 1}
+camera: {position: [0, 1, 0.001], look_at: [0, 0, 0], up: [0, 0, 1], fov: 60}
+lights:
+  - {name: sun, type: directional, direction: [0, -1, 0], intensity: 3}
+objects:
+  - {name: card, shape: {type: quad, size: 8}, position: [0, 2, 0], material: {color: [0, 0, 0], alpha_mode: mask, alpha: {texture: half.png}}}
+  - {name: floor, shape: {type: plane, size: 20}, material: {color: [1, 1, 1]}}
+)");
+    ASSERT_EQ(runCli({"render", dir.file("shadow.yaml"), "-o", dir.file("shadow_####.exr"), "--quiet"}).code, 0);
+    const OIIO::ImageBuf shadow(dir.file("shadow_0001.exr"));
+    EXPECT_NEAR(meanRed(shadow, 20, 32), 3 / kPi, 1e-3f);  // lit through the cut-out: E / pi
+    EXPECT_NEAR(meanRed(shadow, 0, 12), 0.0f, 1e-3f);      // in the card's shadow
+}
+
+TEST(Texturing, BlendLetsThroughItsAlphaAndIsDeterministic) {
+    TempFolder dir("texturing-blend");
+    dir.write("scene.yaml", R"(keyray: 1
+render: {resolution: [16, 16], spp: 64, max_bounces: 0, seed: 1}
+camera: {position: [0, 4, 0.001], look_at: [0, 0, 0], up: [0, 0, 1], fov: 20}
+environment: {color: [1, 1, 1]}
+objects:
+  - {name: veil, shape: {type: quad, size: 4}, material: {color: [0, 0, 0], alpha_mode: blend, alpha: 0.25}}
+)");
+    ASSERT_EQ(runCli({"render", dir.file("scene.yaml"), "-o", dir.file("one_####.exr"), "--threads", "1", "--quiet"}).code, 0);
+    ASSERT_EQ(runCli({"render", dir.file("scene.yaml"), "-o", dir.file("two_####.exr"), "--threads", "2", "--quiet"}).code, 0);
+    const OIIO::ImageBuf one(dir.file("one_0001.exr")), two(dir.file("two_0001.exr"));
+    EXPECT_NEAR(meanRed(one, 0, 16), 0.75f, 0.02f);  // 3/4 of the rays pass the black veil
+    EXPECT_EQ(OIIO::ImageBufAlgo::compare(one, two, 0, 0).maxerror, 0.0);
+}
+
+TEST(Texturing, ATexturedEmitterLightsLikeTheShapeOfItsTexture) {
+    // A 2 x 2 emissive card whose texture is white on its -X half and black on its +X half must light
+    // the floor as a 1 x 2 untextured card over that half does: light sampling by power and BSDF hits
+    // of the texture agree (MIS), without bias
+    TempFolder dir("texturing-emitter");
+    // 64 texels wide: the bilinear ramp between the halves, decoded from sRGB after filtering, loses
+    // about 1/64 x 0.27 of the white half's power (measured 4.4 % with 16 texels)
+    OIIO::ImageBuf image(OIIO::ImageSpec(64, 64, 3, OIIO::TypeDesc::UINT8));
+    const float white[3] = {1, 1, 1}, black[3] = {0, 0, 0};
+    OIIO::ImageBufAlgo::fill(image, white, OIIO::ROI(0, 32, 0, 64, 0, 1, 0, 3));
+    OIIO::ImageBufAlgo::fill(image, black, OIIO::ROI(32, 64, 0, 64, 0, 1, 0, 3));
+    ASSERT_TRUE(image.write(dir.file("half.png")));
+    const std::string common = R"(keyray: 1
+render: {resolution: [24, 24], spp: 64, max_bounces: 1, seed: 4}
+camera: {position: [0, 1, 0.001], look_at: [0, 0, 0], up: [0, 0, 1], fov: 90}
+objects:
+  - {name: floor, shape: {type: plane, size: 20}, material: {color: [0.8, 0.8, 0.8]}}
+)";
+    dir.write("textured.yaml", common + "  - {name: card, shape: {type: quad, size: 2}, position: [0, 2, 0], material: {type: emissive, intensity: 5, "
+                                        "color: {texture: half.png}}}\n");
+    dir.write("shaped.yaml", common + "  - {name: card, shape: {type: quad, size: [1, 2]}, position: [-0.5, 2, 0], material: {type: emissive, "
+                                      "intensity: 5, color: [1, 1, 1]}}\n");
+    ASSERT_EQ(runCli({"render", dir.file("textured.yaml"), "-o", dir.file("t_####.exr"), "--quiet"}).code, 0);
+    ASSERT_EQ(runCli({"render", dir.file("shaped.yaml"), "-o", dir.file("s_####.exr"), "--quiet"}).code, 0);
+    const OIIO::ImageBuf textured(dir.file("t_0001.exr")), shaped(dir.file("s_0001.exr"));
+    const float a = meanRed(textured, 0, 24), b = meanRed(shaped, 0, 24);
+    EXPECT_GT(b, 0.1f);
+    EXPECT_NEAR(a / b, 1.0f, 0.02f);
+    // The lit side is the white half's: +X on the image's left, so the right half is brighter
+    EXPECT_GT(meanRed(textured, 12, 24), 1.2f * meanRed(textured, 0, 12));
+}
+
 TEST(Texturing, UvDerivativesSolveTheLeastSquaresSystem) {
     const UvDerivatives d = uvDerivatives({2, 0, 0}, {0, 0, 4}, {0.1f, 0, 0.2f}, {0, 0.3f, 0.4f});
     EXPECT_NEAR(d.dudx, 0.05f, 1e-6f);

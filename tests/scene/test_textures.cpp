@@ -182,6 +182,42 @@ TEST(Textures, GltfTexCoordsSamplersAndEmbeddedImagesOfTheUvTestModel) {
     EXPECT_GT(textured, 0);
 }
 
+TEST(Textures, AlphaModesFromYamlGltfAndMtl) {
+    Folder dir;
+    dir.write("leaf.png", "");
+    const SceneDesc scene = parseScene(R"(keyray: 1
+materials:
+  leaf: {color: {texture: leaf.png}, alpha_mode: mask, alpha_cutoff: 0.3, alpha: {texture: leaf.png}}
+  veil: {alpha_mode: blend, alpha: 0.4}
+)", "scene.yaml", dir.path.string());
+    const Alpha& leaf = scene.materials[0].textures.alpha;
+    EXPECT_EQ(leaf.mode, AlphaMode::Mask);
+    EXPECT_EQ(leaf.cutoff, 0.3);
+    ASSERT_TRUE(leaf.texture);
+    EXPECT_EQ(leaf.texture->channel, 3);  // the texture's alpha unless told
+    EXPECT_EQ(leaf.texture->colorSpace, TextureColorSpace::Linear);
+    EXPECT_EQ(scene.materials[1].textures.alpha.mode, AlphaMode::Blend);
+    EXPECT_EQ(scene.materials[1].textures.alpha.factor, 0.4);
+    try {
+        parseScene("keyray: 1\nmaterials:\n  m: {alpha: 1.5}\n", "scene.yaml", dir.path.string());
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), "scene.yaml:3:14: materials.m.alpha: expected a number in [0, 1], got 1.5");
+    }
+    // .mtl: map_d is a cut-out, d alone a blend
+    dir.write("t.mtl", "newmtl cut\nd 0.9\nmap_d leaf.png\nnewmtl glassy\nd 0.25\n");
+    const std::string cut = dir.write("cut.obj", "mtllib t.mtl\nusemtl cut\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    const std::string glassy = dir.write("glassy.obj", "mtllib t.mtl\nusemtl glassy\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
+    const Alpha cutAlpha = loadObj(cut)->defaultTextures.alpha;
+    EXPECT_EQ(cutAlpha.mode, AlphaMode::Mask);
+    EXPECT_NEAR(cutAlpha.factor, 0.9, 1e-6);
+    ASSERT_TRUE(cutAlpha.texture);
+    EXPECT_EQ(cutAlpha.texture->channel, 0);
+    const Alpha glassyAlpha = loadObj(glassy)->defaultTextures.alpha;
+    EXPECT_EQ(glassyAlpha.mode, AlphaMode::Blend);
+    EXPECT_NEAR(glassyAlpha.factor, 0.25, 1e-6);
+}
+
 TEST(Textures, ModelTexturePathsResolveAgainstTheModelsFolderWithEscapesDecoded) {
     EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "tex/red%20paint.png"), "/m/models/tex/red paint.png");
     EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "../shared/a.png"), "/m/shared/a.png");

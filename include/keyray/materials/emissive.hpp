@@ -27,6 +27,9 @@ struct Emissive {
         glm::dvec3 emission() const { return intensity > 0 ? color * intensity : glm::dvec3(0); }
     };
     State evaluate(double t) const { return {color.value(t), intensity.value(t)}; }
+    static constexpr auto textureSlots() {
+        return std::make_tuple(scene::textureSlot("color", &State::color), scene::textureSlot("intensity", &State::intensity));
+    }
 
     class Bsdf {
     public:

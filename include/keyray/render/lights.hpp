@@ -8,6 +8,7 @@
 #include <keyray/lights/registry.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/render/sampling.hpp>
+#include <keyray/render/texturing.hpp>
 #include <keyray/scene/snapshot.hpp>
 
 #include <algorithm>
@@ -31,7 +32,9 @@ struct KindEmitters<scene::Kinds<K...>> {
 
 class LightSet {
 public:
-    LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene);
+    /// With \p textures, emissive objects whose emission is textured emit their texture, and their
+    /// triangles are chosen by emitted power (area x the texture's mean over the triangle).
+    LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const SceneTextures* textures = nullptr);
 
     static constexpr std::size_t kSampleAllLimit = 8;
 
@@ -62,6 +65,15 @@ private:
         bool twoSided = false;
         const Instance* instance = nullptr;
         const Prototype* prototype = nullptr;
+        // Textured emission: the object's material at this frame and its textures; triangles are then
+        // chosen by power (cumulative area x mean emitted luminance), not by area
+        const SceneTextures* textures = nullptr;
+        const scene::MaterialState* material = nullptr;
+        std::vector<float> powerCdf;
+        /// The radiance at a point with texture coordinates \p uv (and vertex colour \p color).
+        glm::vec3 radianceAt(const glm::vec2 uv[2], const glm::vec4& color) const;
+        /// Density per object-space area of choosing a point of triangle \p t (meshes; any for spheres).
+        float objectAreaDensity(std::size_t t) const;
         bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
         glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const;
         float pdfHit(const glm::vec3& p, const EmitterHit& hit, float select) const;

@@ -20,6 +20,8 @@
 
 namespace keyray::render {
 
+class SceneTextures;
+
 /// An Embree device that records the first error its callback reports; check() throws it (as
 /// keyray::Error) after the call that caused it, never from inside the callback.
 class EmbreeDevice {
@@ -107,6 +109,11 @@ public:
     std::size_t prototypeCount() const { return prototypes_.size(); }
     /// Seconds spent building the prototypes' BVHs.
     double buildSeconds() const { return buildSeconds_; }
+    /// Where cut-out and blended surfaces get their alpha (scenes with such materials: every triangle
+    /// shape then has an Embree filter that asks it, for camera, bounce and shadow rays alike).
+    void setAlpha(const SceneTextures* textures) { alpha_ = textures; }
+    /// The UV sets of a triangle shape's point (u, v) on triangle \p primitive (zero where it has none).
+    static void surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]);
 
 private:
     int addPrototype(const scene::ShapeDesc& shape);
@@ -114,6 +121,8 @@ private:
     void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
                      glm::vec3 ng, float u, float v, SurfaceHit& hit) const;
     void setTransform(std::size_t index, const glm::dmat4& worldFromObject);
+    /// Embree's filter: rejects the hits on surfaces that alpha says are not there.
+    static void alphaFilter(const RTCFilterFunctionNArguments* args);
 
     EmbreeDevice& device_;
     std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
@@ -125,10 +134,16 @@ private:
     std::vector<glm::dmat4> lastTransforms_;
     bool committed_ = false;
     double buildSeconds_ = 0;
+    bool alphaFilters_ = false;             // some object has a cut-out or blended material
+    const SceneTextures* alpha_ = nullptr;
 };
 
 /// The world-from-object transform of an area light's instance: the unit quad (in XZ, normal +Y) or
 /// unit-radius sphere moved to the light.
 glm::dmat4 areaLightTransform(const scene::LightState& light);
+
+/// A sphere's texture coordinates at unit object-space normal \p n: longitude u once round Y from +X
+/// towards -Z, latitude v from the north pole down.
+glm::vec2 sphereUv(const glm::vec3& n);
 
 }  // namespace keyray::render

@@ -78,6 +78,14 @@ public:
     /// first texture slot (its base colour); a normal map bends \p hit's shading normal.
     void apply(int object, SurfaceHit& hit, const UvDerivatives& d, scene::MaterialState& material) const;
 
+    /// Whether object \p object's material cuts out (mask) or lets through (blend) by its alpha.
+    bool hasAlpha(int object) const { return object >= 0 && alpha_[std::size_t(object)].mode != scene::AlphaMode::Opaque; }
+    /// Whether the surface of object \p object is there at texture coordinates \p uv for a ray whose
+    /// own deterministic random number is \p u in [0, 1): mask, alpha >= cutoff; blend, u < alpha
+    /// (stochastic transparency). The alpha texture is read at its finest level (a hit has no
+    /// footprint yet).
+    bool present(int object, const glm::vec2 uv[2], float u) const;
+
     const io::TextureSystem& system() const { return *system_; }
 
 private:
@@ -90,6 +98,12 @@ private:
     std::vector<std::vector<Binding>> objects_;  // per object
     std::vector<std::optional<std::pair<Binding, double>>> normalMaps_;  // per object: the map and its scale
     std::vector<char> hasColors_;                // per object: its mesh has vertex colours
+    struct AlphaBinding {
+        scene::AlphaMode mode = scene::AlphaMode::Opaque;
+        float cutoff = 0.5f, factor = 1;
+        std::optional<Binding> texture;
+    };
+    std::vector<AlphaBinding> alpha_;  // per object
 };
 
 /// The value of texture \p ref at \p uv (its set already chosen) with UV derivatives \p d: transformed,

@@ -74,11 +74,25 @@ struct NormalMap {
     double scale = 1;
 };
 
+/// How a material's alpha is used (glTF's alphaMode): ignored, a cut-out at `cutoff`, or a coverage
+/// that stochastic transparency lets rays through in proportion to.
+enum class AlphaMode { Opaque, Mask, Blend };
+
+/// A material's alpha: `factor` times the texture's channel (glTF: baseColorFactor's A times the base
+/// colour texture's A; .mtl: `d` times `map_d`).
+struct Alpha {
+    AlphaMode mode = AlphaMode::Opaque;
+    double cutoff = 0.5;  ///< Mask: surfaces with alpha below it are not there
+    double factor = 1;
+    std::optional<TextureRef> texture;  ///< its `channel` is the alpha
+};
+
 /// The textures of one material.
 struct MaterialTextures {
     std::vector<TexturedParam> params;
     std::optional<NormalMap> normalMap;
-    bool empty() const { return params.empty() && !normalMap; }
+    Alpha alpha;
+    bool empty() const { return params.empty() && !normalMap && alpha.mode == AlphaMode::Opaque; }
 };
 
 /// The one rule for where a model's texture files are: relative to the model's folder, as the model's
