@@ -144,6 +144,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
+    tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
   )
   target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
@@ -159,6 +160,7 @@ if(KEYRAY_BUILD_TESTS)
   endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
+    tests/render/test_pbr.cpp
     tests/render/test_outputs.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")

@@ -62,7 +62,7 @@ ColorChannel* MaterialDesc::color() {
         [&out](auto& k) {
             forEachParam<std::decay_t<decltype(k)>>([&](const auto& p) {
                 if constexpr (std::is_same_v<std::decay_t<decltype(k.*p.member)>, ColorChannel>)
-                    if (p.name == "color") out = &(k.*p.member);
+                    if (p.name == "color" || p.name == "base_color") out = &(k.*p.member);
             });
         },
         kind);

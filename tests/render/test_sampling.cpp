@@ -35,7 +35,7 @@ namespace keyray::render {
 namespace {
 
 /// The material kinds the tests build (a local name for each, so test cases can be tabulated).
-enum class MaterialType { Diffuse, Metal, Glass, Emissive };
+enum class MaterialType { Diffuse, Metal, Glass, Emissive, Pbr };
 enum class ShapeType { Empty, Sphere, Box, Disk };
 
 constexpr double kPiD = 3.14159265358979323846;
@@ -49,6 +49,7 @@ scene::MaterialState material(MaterialType type, glm::dvec3 color, double roughn
         case MaterialType::Metal: return materials::Metal::State{color, roughness};
         case MaterialType::Glass: return materials::Glass::State{color, ior};
         case MaterialType::Emissive: return materials::Emissive::State{color, 1};
+        case MaterialType::Pbr: return materials::Pbr::State{color, 0, roughness, glm::dvec3(0), 1, 0, ior};
     }
     return materials::Diffuse::State{color};
 }
@@ -617,6 +618,8 @@ struct BsdfCase {
     MaterialType type;
     double roughness;      // metal: GGX alpha = roughness^2
     double thetaDegrees;   // of wo from the normal
+    double metallic = 0;   // pbr only
+    double transmission = 0;
 };
 
 std::vector<BsdfCase> bsdfCases() {
@@ -624,10 +627,17 @@ std::vector<BsdfCase> bsdfCases() {
     for (double theta : {0.0, 60.0, 88.0}) cases.push_back({"diffuse", MaterialType::Diffuse, 0, theta});
     for (double roughness : {0.1, 0.3, 0.6, 1.0})
         for (double theta : {0.0, 30.0, 60.0, 80.0, 88.0}) cases.push_back({"metal", MaterialType::Metal, roughness, theta});
+    for (double metallic : {0.0, 1.0})
+        for (double roughness : {0.05, 0.3, 0.6, 1.0})
+            for (double theta : {0.0, 45.0, 80.0}) cases.push_back({"pbr", MaterialType::Pbr, roughness, theta, metallic});
+    for (double roughness : {0.3, 0.6})
+        for (double theta : {0.0, 60.0}) cases.push_back({"pbr", MaterialType::Pbr, roughness, theta, 0.2, 0.6});
     for (BsdfCase& c : cases) {
         std::ostringstream name;
         name << c.name;
-        if (c.type == MaterialType::Metal) name << "_roughness" << int(std::lround(c.roughness * 100));
+        if (c.type == MaterialType::Pbr) name << "_metallic" << int(std::lround(c.metallic * 100));
+        if (c.transmission > 0) name << "_transmission" << int(std::lround(c.transmission * 100));
+        if (c.type != MaterialType::Diffuse) name << "_roughness" << int(std::lround(c.roughness * 100));
         name << "_theta" << int(c.thetaDegrees);
         c.name = name.str();
     }
@@ -645,6 +655,8 @@ std::size_t chi2TestCount();
 double chi2Significance() { return sidak(0.01, chi2TestCount()); }
 
 scene::MaterialState materialOf(const BsdfCase& c) {
+    if (c.type == MaterialType::Pbr)
+        return materials::Pbr::State{glm::dvec3(0.9, 0.6, 0.3), c.metallic, c.roughness, glm::dvec3(0), 1, c.transmission, 1.5};
     return c.type == MaterialType::Diffuse ? material(MaterialType::Diffuse, glm::dvec3(0.7, 0.5, 0.3))
                                            : material(MaterialType::Metal, glm::dvec3(0.95, 0.64, 0.54), c.roughness);
 }
@@ -667,8 +679,14 @@ DirectionHistogram histogramOf(const BsdfCase& c) {
         return DirectionHistogram(Basis(), withLowerHemisphere(uniformEdges(0, kHalfPi, 20), 2), uniformEdges(0, 2 * kPiD, 40));
     const double alpha = c.roughness * c.roughness, theta = c.thetaDegrees * kPiD / 180, phi = kViewPhi + kPiD;
     const double phiScale = theta > 0 ? 2 * alpha / std::sin(theta) : 1e3;  // a lobe about the pole: uniform in phi
-    return DirectionHistogram(Basis(), withLowerHemisphere(concentratedEdges(0, kHalfPi, theta, 2 * alpha, 20), 2),
-                              concentratedEdges(phi - kPiD, phi + kPiD, phi, phiScale, 40));
+    std::vector<double> thetaEdges = concentratedEdges(0, kHalfPi, theta, 2 * alpha, 20);
+    if (c.transmission > 0) {
+        // The thin wall's transmitted lobe is the reflected one mirrored through the surface
+        for (std::size_t i = thetaEdges.size() - 1; i-- > 0;) thetaEdges.push_back(kPiD - thetaEdges[i]);
+    } else {
+        thetaEdges = withLowerHemisphere(thetaEdges, 2);
+    }
+    return DirectionHistogram(Basis(), thetaEdges, concentratedEdges(phi - kPiD, phi + kPiD, phi, phiScale, 40));
 }
 
 std::vector<double> pdfMasses(const Bsdf& bsdf, const glm::vec3& wo, const DirectionHistogram& histogram) {
@@ -701,7 +719,9 @@ TEST_P(SamplingBsdf, SampledPdfEqualsPdf) {
         ++sampled;
         ASSERT_FALSE(s.specular);
         ASSERT_NEAR(glm::length(s.wi), 1, 1e-5);
-        ASSERT_GT(s.wi.z, 0) << "a reflection below the surface was reported as sampled";
+        if (c.transmission == 0) {
+            ASSERT_GT(s.wi.z, 0) << "a reflection below the surface was reported as sampled";
+        }
         const double error = relativeError(s.pdf, bsdf.pdf(wo, s.wi));
         if (error > worst) {
             worst = error;
@@ -764,7 +784,7 @@ TEST_P(SamplingBsdf, PdfIntegratesToTheSampledFraction) {
     EXPECT_LE(integral, 1 + 1e-4) << "the pdf integrates to more than 1 over the sphere";
     if (c.type == MaterialType::Diffuse) {
         EXPECT_NEAR(integral, 1, 1e-4);
-    } else if (c.thetaDegrees == 0) {
+    } else if (c.type == MaterialType::Metal && c.thetaDegrees == 0) {
         // Seen along the normal, visible normals are distributed as D(h) cos(theta_h), whose share below
         // theta_h is tan^2 / (alpha^2 + tan^2); a reflection stays above the horizon when theta_h < 45
         // degrees, so the pdf integrates to 1 / (1 + alpha^2)
@@ -882,7 +902,9 @@ TEST(SamplingDeltaBsdf, NothingIsScatteredFromBelowAnOpaqueSurface) {
     const glm::vec3 below = direction(40, 1.0, false), wi = direction(20, 3.0);
     for (const scene::MaterialState& m : {material(MaterialType::Diffuse, glm::dvec3(0.5)),
                                           material(MaterialType::Metal, glm::dvec3(0.5), 0.5),
-                                          material(MaterialType::Metal, glm::dvec3(0.5), 0)}) {
+                                          material(MaterialType::Metal, glm::dvec3(0.5), 0),
+                                          material(MaterialType::Pbr, glm::dvec3(0.5), 0.5),
+                                          material(MaterialType::Pbr, glm::dvec3(0.5), 0)}) {
         const Bsdf bsdf(m);
         BsdfSample s;
         EXPECT_FALSE(bsdf.sample(below, {0.3f, 0.6f}, 0.5f, s));

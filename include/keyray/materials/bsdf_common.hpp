@@ -57,6 +57,18 @@ inline float smithLambda(const glm::vec3& w, float alpha) {
 /// Smith's masking for one direction.
 inline float smithG1(const glm::vec3& w, float alpha) { return 1 / (1 + smithLambda(w, alpha)); }
 
+/// Height-correlated Smith masking-shadowing G2(wo, wi) = 1 / (1 + Lambda(wo) + Lambda(wi)) (Heitz 2014,
+/// the form glTF 2.0 Appendix B uses).
+inline float smithG2(const glm::vec3& wo, const glm::vec3& wi, float alpha) {
+    return 1 / (1 + smithLambda(wo, alpha) + smithLambda(wi, alpha));
+}
+
+/// Solid-angle density of reflecting wo about a visible normal h sampled by sampleVisibleNormal:
+/// G1(wo) D(h) / (4 wo.z) (the Jacobian of the reflection, 1 / (4 wo.h), times D_wo(h)).
+inline float visibleNormalReflectionPdf(const glm::vec3& wo, const glm::vec3& h, float alpha) {
+    return smithG1(wo, alpha) * ggxD(h, alpha) / (4 * wo.z);
+}
+
 /// Heitz 2018: samples a visible normal of the GGX distribution for the view direction wo (wo.z > 0).
 inline glm::vec3 sampleVisibleNormal(const glm::vec3& wo, float alpha, glm::vec2 u) {
     const glm::vec3 vh = glm::normalize(glm::vec3(alpha * wo.x, alpha * wo.y, wo.z));

@@ -45,8 +45,7 @@ struct Metal {
         }
         float pdf(const glm::vec3& wo, const glm::vec3& wi) const {
             if (specular_ || wo.z <= 0 || wi.z <= 0) return 0;
-            const glm::vec3 h = glm::normalize(wo + wi);
-            return smithG1(wo, alpha_) * ggxD(h, alpha_) / (4 * wo.z);
+            return visibleNormalReflectionPdf(wo, glm::normalize(wo + wi), alpha_);
         }
         bool sample(const glm::vec3& wo, glm::vec2 u, float /*uLobe*/, BsdfSample& out) const {
             if (wo.z <= 0) return false;
@@ -60,7 +59,7 @@ struct Metal {
             const glm::vec3 h = sampleVisibleNormal(wo, alpha_, u);
             out.wi = glm::reflect(-wo, h);
             if (out.wi.z <= 0) return false;
-            out.pdf = smithG1(wo, alpha_) * ggxD(h, alpha_) / (4 * wo.z);
+            out.pdf = visibleNormalReflectionPdf(wo, h, alpha_);
             // f cos / pdf = F G2 / G1(wo)
             out.weight = schlick(color_, glm::dot(wo, h)) * smithG1(out.wi, alpha_);
             out.specular = false;

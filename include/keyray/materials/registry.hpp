@@ -8,9 +8,10 @@
 #include <keyray/materials/emissive.hpp>
 #include <keyray/materials/glass.hpp>
 #include <keyray/materials/metal.hpp>
+#include <keyray/materials/pbr.hpp>
 
 namespace keyray::materials {
 
-using MaterialKinds = scene::Kinds<Diffuse, Metal, Glass, Emissive>;
+using MaterialKinds = scene::Kinds<Diffuse, Metal, Glass, Emissive, Pbr>;
 
 }  // namespace keyray::materials
