@@ -51,17 +51,18 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
             result += throughput * env * weight;
             break;
         }
-        // Emitters: add what they send back, weighted against light sampling; they do not scatter
+        // Emitters: add what they send back, weighted against light sampling. Area lights and emissive
+        // objects stop the path; a surface that also scatters (pbr with emission) carries it on
+        const Instance& instance = scene_.instances()[hit.instance];
         if (lights_.isEmitter(hit.instance)) {
             const glm::vec3 le = lights_.emitted(hit, direction);
             const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfHit(previousPoint, hit));
             result += throughput * le * weight;
             if (first && depth == 0) *first = {true, hit.distance, hit.shadingNormal, glm::vec3(le)};
-            break;
+            if (instance.areaLight >= 0 || Bsdf(frame_.objects[std::size_t(instance.object)].material).flags() == BsdfFlags::None) break;
         }
         if (depth > maxBounces_) break;  // the ray was traced for its emitter hit only
 
-        const Instance& instance = scene_.instances()[hit.instance];
         const scene::MaterialState& material = frame_.objects[std::size_t(instance.object)].material;
         const Bsdf bsdf(material);
         const glm::vec3 wo = -direction;
@@ -83,7 +84,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
             for (std::size_t index = begin; index < end; ++index) {
                 LightSample ls;
                 const glm::vec2 uLight = rng.uniform2();
-                if (!lights_.sample(index, hit.position, ns, uLight, ls) || glm::dot(ls.wi, ng) <= 0 || !(ls.pdf > 0)) continue;
+                if (!lights_.sample(index, hit.position, ns, uLight, ls) || (!bsdf.isTransmissive() && glm::dot(ls.wi, ng) <= 0) || !(ls.pdf > 0)) continue;
                 const glm::vec3 wiLocal = frame.toLocal(ls.wi);
                 const glm::vec3 f = bsdf.eval(woLocal, wiLocal);
                 if (f == glm::vec3(0)) continue;

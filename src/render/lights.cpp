@@ -20,6 +20,13 @@ glm::vec3 environmentRadiance(const scene::EnvironmentState& environment, const 
     return std::visit([&](const auto& state) { return state.radiance(d); }, environment);
 }
 
+/// Whether an open surface of this material emits from both sides: the material's own choice where it
+/// has one (pbr's double_sided), else yes.
+template <typename S>
+auto emitsBothSides(const S& state, int) -> decltype(state.emitsBothSides()) { return state.emitsBothSides(); }
+template <typename S>
+bool emitsBothSides(const S&, long) { return true; }
+
 EmitterHit emitterHit(const SurfaceHit& hit) { return {hit.position, hit.geometricNormal, hit.objectNormal}; }
 
 }  // namespace
@@ -50,7 +57,8 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
                 },
                 frame.lights[std::size_t(instance.areaLight)]);
         } else {
-            const glm::dvec3 emitted = scene::emission(frame.objects[std::size_t(instance.object)].material);
+            const scene::MaterialState& material = frame.objects[std::size_t(instance.object)].material;
+            const glm::dvec3 emitted = scene::emission(material);
             if (!(glm::dot(emitted, glm::dvec3(1)) > 0)) continue;
             const Prototype& p = scene.prototype(instance.prototype);
             const glm::mat3 linear(instance.worldFromObject);
@@ -63,7 +71,8 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene)
                 // Still a sphere in the world: sample the cone it subtends, as for sphere lights
                 emitter.emplace(lights::SphereEmitter{glm::vec3(instance.worldFromObject[3]), glm::vec3(emitted), p.radius * sx});
             } else {
-                emitter.emplace(ObjectEmitter{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided, &instance, &p});
+                const bool bothSides = std::visit([](const auto& state) { return emitsBothSides(state, 0); }, material);
+                emitter.emplace(ObjectEmitter{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided && bothSides, &instance, &p});
             }
         }
         if (!emitter) continue;

@@ -193,6 +193,56 @@ TEST(Furnace, EmissiveQuadUnderNonUniformScaleIsSampledWithItsAreaJacobian) {
     EXPECT_NEAR(centre.r / (albedo / M_PI * quadIrradiance(1, h, radiance)), 1.0, 0.01);
 }
 
+materials::Pbr pbrEmitter(const glm::dvec3& base, double metallic, double roughness, const glm::dvec3& emission) {
+    materials::Pbr m;
+    m.baseColor = scene::ColorChannel(base);
+    m.metallic = scene::ScalarChannel(metallic);
+    m.roughness = scene::ScalarChannel(roughness);
+    m.emission = scene::ColorChannel(emission);
+    return m;
+}
+
+TEST(Furnace, PbrQuadEmitterLightsAPlaneWithMisAndAlsoScatters) {
+    // The square of QuadAreaLightWithMis as a rough white pbr object that emits: light sampling and
+    // BSDF rays that hit it (weighted by MIS) give the closed form, as for an emissive quad (from both
+    // sides, double_sided being the default); with max_bounces 0 its own reflection of the plane is not
+    // counted
+    const double a = 1, h = 2, radiance = 10, albedo = 0.5;
+    SceneDesc s = planeUnder(albedo);
+    scene::ObjectDesc panel;
+    shapes::Quad quad;
+    quad.size = glm::dvec3(a, 1, a);
+    panel.shape.kind = quad;
+    panel.position = scene::Vec3Channel(glm::dvec3(0, h, 0));
+    panel.material.kind = pbrEmitter(glm::dvec3(1), 0, 1, glm::dvec3(radiance));
+    s.objects.push_back(panel);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+    EXPECT_NEAR(centre.r / (albedo / M_PI * quadIrradiance(a, h, radiance)), 1.0, 0.01);
+    // One-sided (glTF doubleSided false): a quad emits along its normal (+y) only, away from the plane,
+    // until it is turned over
+    std::get<materials::Pbr>(s.objects.back().material.kind).doubleSided = scene::ScalarChannel(0.0);
+    EXPECT_EQ(meanOver(renderOnce(s), 16, 16, 16, 16).r, 0.0);
+    s.objects.back().rotation = scene::Vec3Channel(glm::dvec3(180, 0, 0));
+    EXPECT_NEAR(meanOver(renderOnce(s), 16, 16, 16, 16).r / (albedo / M_PI * quadIrradiance(a, h, radiance)), 1.0, 0.01);
+}
+
+TEST(Furnace, EmittingPbrMirrorShowsItsEmissionPlusItsReflection) {
+    // A white smooth metal (F = 1) sphere that emits, in a uniform environment: every camera ray that
+    // hits it returns the emission plus the environment it reflects; an emissive sphere would stop at
+    // the emission
+    SceneDesc s = baseScene();
+    s.render.maxBounces = 4;
+    s.environment.kind = constantEnvironment(glm::dvec3(0.3));
+    scene::ObjectDesc ball;
+    ball.shape.kind = unitSphere();
+    ball.material.kind = pbrEmitter(glm::dvec3(1), 1, 0, glm::dvec3(1, 0.5, 0.25));
+    s.objects.push_back(ball);
+    const glm::dvec3 centre = meanOver(renderOnce(s), 12, 12, 20, 20);
+    EXPECT_NEAR(centre.r, 1.3, 1e-4);
+    EXPECT_NEAR(centre.g, 0.8, 1e-4);
+    EXPECT_NEAR(centre.b, 0.55, 1e-4);
+}
+
 TEST(PathTracer, NonFiniteRaysNeverReachEmbree) {
     // Debian's Embree aborts on a NaN ray: the tracer returns NaN (for the film to drop and count)
     // without tracing anything
