@@ -64,6 +64,38 @@ std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model
     return out;
 }
 
+/// A number of a material extension's object, or \p otherwise when the extension or the number is absent.
+double extensionNumber(const tinygltf::Material& material, const char* extension, const char* key, double otherwise) {
+    const auto found = material.extensions.find(extension);
+    if (found == material.extensions.end() || !found->second.IsObject() || !found->second.Has(key)) return otherwise;
+    const tinygltf::Value& value = found->second.Get(key);
+    return value.IsNumber() && std::isfinite(value.GetNumberAsDouble()) ? value.GetNumberAsDouble() : otherwise;
+}
+
+/// A glTF material as keyray's pbr kind: the metallic-roughness factors, the emissive factor times
+/// KHR_materials_emissive_strength, KHR_materials_transmission, KHR_materials_ior and doubleSided, each
+/// clamped into the kind's range. Other extensions are ignored.
+materials::Pbr pbrMaterial(const tinygltf::Material& material) {
+    const auto& factors = material.pbrMetallicRoughness;
+    auto unit = [](double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 1.0; };
+    auto rgb = [](const std::vector<double>& v, double otherwise) {
+        if (v.size() < 3) return glm::dvec3(otherwise);
+        glm::dvec3 c(v[0], v[1], v[2]);
+        for (int k = 0; k < 3; ++k) c[k] = std::isfinite(c[k]) ? std::max(0.0, c[k]) : otherwise;
+        return c;
+    };
+    materials::Pbr pbr;
+    pbr.baseColor = ColorChannel(glm::min(rgb(factors.baseColorFactor, 1), glm::dvec3(1)));
+    pbr.metallic = ScalarChannel(unit(factors.metallicFactor));
+    pbr.roughness = ScalarChannel(unit(factors.roughnessFactor));
+    pbr.emission = ColorChannel(glm::min(rgb(material.emissiveFactor, 0), glm::dvec3(1)));
+    pbr.emissionStrength = ScalarChannel(std::clamp(extensionNumber(material, "KHR_materials_emissive_strength", "emissiveStrength", 1), 0.0, 1e9));
+    pbr.transmission = ScalarChannel(unit(extensionNumber(material, "KHR_materials_transmission", "transmissionFactor", 0)));
+    pbr.ior = ScalarChannel(std::clamp(extensionNumber(material, "KHR_materials_ior", "ior", 1.5), 1.0, 10.0));
+    pbr.doubleSided = ScalarChannel(material.doubleSided ? 1.0 : 0.0);
+    return pbr;
+}
+
 anim::Interpolation interpolationOf(const std::string& path, const std::string& name) {
     if (name == "STEP") return anim::Interpolation::Step;
     if (name == "LINEAR") return anim::Interpolation::Linear;
@@ -202,20 +234,9 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             shape.mesh = built[p];
             part.shape.kind = shape;
             part.parent = objectOfNode[int(n)];
-            if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
-                const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
-                const glm::dvec3 base(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
-                if (pbr.metallicFactor >= 0.5) {
-                    materials::Metal metal;
-                    metal.color = ColorChannel(base);
-                    metal.roughness = ScalarChannel(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
-                    part.material.kind = metal;
-                } else {
-                    materials::Diffuse diffuse;
-                    diffuse.color = ColorChannel(base);
-                    part.material.kind = diffuse;
-                }
-            }
+            // A primitive without a material gets the spec's default one (tinygltf's Material defaults)
+            const bool hasMaterial = prim.material >= 0 && std::size_t(prim.material) < model.materials.size();
+            part.material.kind = pbrMaterial(hasMaterial ? model.materials[std::size_t(prim.material)] : tinygltf::Material());
             objects.push_back(part);
         }
     }

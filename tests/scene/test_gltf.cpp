@@ -68,7 +68,7 @@ TEST(Gltf, CubicSplineAnimationEvaluatesAsTheSpecSays) {
     EXPECT_EQ(s.objects[2].parent, 1);
     EXPECT_TRUE(s.objects[3].shape.as<shapes::Mesh>());
     EXPECT_EQ(s.objects[3].shape.mesh()->triangleCount(), 1u);
-    EXPECT_EQ(s.objects[3].material.color()->value(0), glm::dvec3(0.2, 0.4, 0.6));
+    EXPECT_EQ(s.objects[3].material.color()->value(0), glm::dvec3(0.2, 0.4, 0.6));  // pbr base_color
     const auto channels = listChannels(s);
     const auto world = std::find_if(channels.begin(), channels.end(), [](auto& c) { return c.name == "objects.thing/mover.world_position"; });
     ASSERT_NE(world, channels.end());

@@ -38,6 +38,20 @@ const materials::Pbr& pbrOf(const ObjectDesc& o) {
     return *p;
 }
 
+using PbrState = materials::Pbr::State;
+
+/// Every value of a pbr state, against the expected one (given as {base_color, metallic, roughness,
+/// emission, emission_strength, transmission, ior, double_sided}).
+void expectPbr(const PbrState& got, const PbrState& want) {
+    EXPECT_EQ(got.baseColor, want.baseColor);
+    EXPECT_EQ(got.metallic, want.metallic);
+    EXPECT_EQ(got.roughness, want.roughness);
+    EXPECT_EQ(got.emission(), want.emission());
+    EXPECT_EQ(got.transmission, want.transmission);
+    EXPECT_EQ(got.ior, want.ior);
+    EXPECT_EQ(got.emitsBothSides(), want.emitsBothSides());
+}
+
 TEST(PbrMaterial, ParsesEveryParameterAndTheObjectColourOverridesTheBaseColour) {
     const SceneDesc s = parseScene(R"(keyray: 1
 materials:
@@ -49,24 +63,13 @@ objects:
   - {name: c, material: {type: pbr}}
 )",
                                    "scene.yaml", ".");
-    const materials::Pbr::State a = std::get<materials::Pbr::State>(evaluate(s, 2).objects[0].material);  // frame 2
-    EXPECT_EQ(a.baseColor, glm::dvec3(1, 0.8, 0.3));
-    EXPECT_EQ(a.metallic, 1);
+    const PbrState a = std::get<PbrState>(evaluate(s, 2).objects[0].material);  // frame 2: roughness between its keys
     EXPECT_GT(a.roughness, 0.2);
     EXPECT_LT(a.roughness, 0.6);
-    EXPECT_EQ(a.emission(), glm::dvec3(3, 1.5, 0));
-    EXPECT_EQ(a.transmission, 0.25);
-    EXPECT_EQ(a.ior, 1.33);
-    EXPECT_FALSE(a.emitsBothSides());
+    expectPbr(a, {glm::dvec3(1, 0.8, 0.3), 1, a.roughness, glm::dvec3(1, 0.5, 0), 3, 0.25, 1.33, 0});
     EXPECT_EQ(pbrOf(s.objects[1]).evaluate(1).baseColor, glm::dvec3(0.1, 0.2, 0.3));
     // The YAML defaults: a white dielectric of roughness 0.5
-    const materials::Pbr::State c = pbrOf(s.objects[2]).evaluate(1);
-    EXPECT_EQ(c.baseColor, glm::dvec3(1));
-    EXPECT_EQ(c.metallic, 0);
-    EXPECT_EQ(c.roughness, 0.5);
-    EXPECT_EQ(c.emission(), glm::dvec3(0));
-    EXPECT_EQ(c.ior, 1.5);
-    EXPECT_TRUE(c.emitsBothSides());
+    expectPbr(pbrOf(s.objects[2]).evaluate(1), {glm::dvec3(1), 0, 0.5, glm::dvec3(0), 1, 0, 1.5, 1});
 }
 
 TEST(PbrMaterial, OutOfRangeValuesAreLocatedErrors) {
@@ -83,6 +86,55 @@ TEST(PbrMaterial, OutOfRangeValuesAreLocatedErrors) {
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), "scene.yaml:3:23: materials.m.ior: expected an index of refraction in [1, 10], got 0.5");
     }
+}
+
+// --- glTF ---
+
+/// A glTF file of one triangle per primitive: \p materials is the JSON array, \p primitives the
+/// primitives' JSON (each naming accessor 0 for positions).
+std::string gltfWith(const TempDir& dir, const std::string& materials, const std::string& primitives) {
+    const float triangle[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    std::ofstream(dir.path() / "tri.bin", std::ios::binary).write(reinterpret_cast<const char*>(triangle), sizeof triangle);
+    dir.write("m.gltf", R"({"asset": {"version": "2.0"},
+  "buffers": [{"uri": "tri.bin", "byteLength": 36}], "bufferViews": [{"buffer": 0, "byteLength": 36}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+  "materials": )" + materials + R"(, "meshes": [{"primitives": )" + primitives + R"(}],
+  "nodes": [{"name": "n", "mesh": 0}], "scenes": [{"nodes": [0]}]})");
+    return "keyray: 1\nobjects:\n  - {name: m, gltf: m.gltf}\n";
+}
+
+TEST(GltfMaterials, FactorsAndExtensionsBecomePbrParameters) {
+    const TempDir dir("gltf-materials");
+    const std::string yaml = gltfWith(dir, R"([
+      {"pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.4, 0.6, 0.5], "metallicFactor": 0.25, "roughnessFactor": 0.75},
+       "emissiveFactor": [1, 0.5, 0.25], "doubleSided": true,
+       "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 8}, "KHR_materials_transmission": {"transmissionFactor": 0.6},
+                      "KHR_materials_ior": {"ior": 1.33}, "KHR_materials_made_up": {"anything": [1, 2]}}},
+      {"pbrMetallicRoughness": {"metallicFactor": 3, "roughnessFactor": -1}, "emissiveFactor": [2, 0, 0],
+       "extensions": {"KHR_materials_ior": {"ior": "high"}}}])",
+                                      R"([{"attributes": {"POSITION": 0}, "material": 0}, {"attributes": {"POSITION": 0}, "material": 1},
+                                          {"attributes": {"POSITION": 0}}])");
+    const SceneDesc s = parseScene(yaml, "scene.yaml", dir.path().string());
+    // m, m/n, m/n#0, m/n#1, m/n#2
+    ASSERT_EQ(s.objects.size(), 5u);
+    expectPbr(pbrOf(s.objects[2]).evaluate(0), {glm::dvec3(0.2, 0.4, 0.6), 0.25, 0.75, glm::dvec3(1, 0.5, 0.25), 8, 0.6, 1.33, 1});
+    // Out-of-range factors are clamped into the kind's ranges, a malformed extension value ignored
+    expectPbr(pbrOf(s.objects[3]).evaluate(0), {glm::dvec3(1), 1, 0, glm::dvec3(1, 0, 0), 1, 0, 1.5, 0});
+    // No material: the specification's default, a rough white one-sided metal
+    expectPbr(pbrOf(s.objects[4]).evaluate(0), {glm::dvec3(1), 1, 1, glm::dvec3(0), 1, 0, 1.5, 0});
+}
+
+TEST(GltfMaterials, KhronosSampleModelsKeepTheirFactors) {
+    const std::string data = "/work/shared/data/gltf/";
+    if (!fs::exists(data + "BoxTextured/BoxTextured.glb")) GTEST_SKIP() << "the Khronos sample models are not here";
+    const TempDir dir("gltf-khronos");
+    // BoxTextured: metallicFactor 0, the rest the defaults (its base colour is a texture)
+    const SceneDesc box = parseScene("keyray: 1\nobjects:\n  - {name: box, gltf: " + data + "BoxTextured/BoxTextured.glb}\n", "scene.yaml", dir.path().string());
+    expectPbr(pbrOf(box.objects.back()).evaluate(0), {glm::dvec3(1), 0, 1, glm::dvec3(0), 1, 0, 1.5, 0});
+    // DamagedHelmet: emissiveFactor [1, 1, 1] (scaled by its emissive texture), metallic and roughness
+    // factors left at 1 (scaled by its metallic-roughness texture), one-sided
+    const SceneDesc helmet = parseScene("keyray: 1\nobjects:\n  - {name: helmet, gltf: " + data + "DamagedHelmet/DamagedHelmet.glb}\n", "scene.yaml", dir.path().string());
+    expectPbr(pbrOf(helmet.objects.back()).evaluate(0), {glm::dvec3(1), 1, 1, glm::dvec3(1), 1, 0, 1.5, 0});
 }
 
 }  // namespace
