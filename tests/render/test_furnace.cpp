@@ -226,6 +226,28 @@ TEST(Furnace, PbrQuadEmitterLightsAPlaneWithMisAndAlsoScatters) {
     EXPECT_NEAR(meanOver(renderOnce(s), 16, 16, 16, 16).r / (albedo / M_PI * quadIrradiance(a, h, radiance)), 1.0, 0.01);
 }
 
+TEST(Furnace, ThinWallIsLitTheSameFromEitherSide) {
+    // A rough thin-walled pbr plane under the quad light: the wall is the same from both sides, so
+    // turning it over (its normal away from the light and the camera) must not change what the
+    // camera sees. Light sampling must take lights on the far side of a transmissive surface's normal,
+    // or the turned-over plane loses the light-sampled share of the MIS estimate
+    SceneDesc s = planeUnder(1);
+    materials::Pbr wall = pbrEmitter(glm::dvec3(0.8), 0, 0.6, glm::dvec3(0));
+    wall.transmission = scene::ScalarChannel(0.5);
+    s.objects.back().material.kind = wall;
+    lights::Quad quad;
+    quad.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    quad.direction = scene::Vec3Channel(glm::dvec3(0, -1, 0));
+    quad.size = scene::Vec2Channel(glm::dvec2(1, 1));
+    quad.intensity = scene::ScalarChannel(10.0);
+    s.lights.push_back(scene::LightDesc{"quad", quad});
+    const glm::dvec3 front = meanOver(renderOnce(s), 14, 14, 18, 18);
+    s.objects.back().rotation = scene::Vec3Channel(glm::dvec3(180, 0, 0));
+    const glm::dvec3 back = meanOver(renderOnce(s), 14, 14, 18, 18);
+    ASSERT_GT(front.r, 0.01);
+    EXPECT_NEAR(back.r / front.r, 1.0, 0.02);
+}
+
 TEST(Furnace, EmittingPbrMirrorShowsItsEmissionPlusItsReflection) {
     // A white smooth metal (F = 1) sphere that emits, in a uniform environment: every camera ray that
     // hits it returns the emission plus the environment it reflects; an emissive sphere would stop at
