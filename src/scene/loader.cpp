@@ -225,7 +225,10 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
-    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh && mesh->defaultColor) *o.material.color() = ColorChannel(*mesh->defaultColor);
+    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh) {
+        if (mesh->material) o.material.kind = pbrMaterial(*mesh->material);  // the file's one material
+        else if (mesh->defaultColor) *o.material.color() = ColorChannel(*mesh->defaultColor);
+    }
     optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) {
         ColorChannel* color = o.material.color();
         if (!color) L.fail(n, p, "a " + std::string(kindName(o.material.kind)) + " material has no colour to override");
@@ -395,6 +398,17 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
             parents.emplace_back();
             scene.objects.push_back(readObject(L, item, indexPath("objects", i), i, scene, parents.back()));
             nodes.push_back(&item);
+            auto given = [&](const char* key) {
+                return std::any_of(item.entries.begin(), item.entries.end(), [&](const auto& entry) { return entry.first->text == key; });
+            };
+            if (const auto mesh = scene.objects.back().shape.mesh(); mesh && mesh->parts.size() > 1 && !given("material") && !given("color")) {
+                // A mesh file with several materials: a child object per material after the first
+                for (ObjectDesc& part : splitByMaterial(scene.objects.back(), int(scene.objects.size()) - 1)) {
+                    scene.objects.push_back(std::move(part));
+                    parents.emplace_back();
+                    nodes.push_back(&item);
+                }
+            }
             if (!scene.objects.back().gltf.empty()) {
                 // A glTF import: its nodes become children of this object
                 const std::string file = scene.objects.back().gltf;

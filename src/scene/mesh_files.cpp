@@ -238,6 +238,67 @@ unsigned root(std::vector<unsigned>& parent, unsigned i) {
 
 }  // namespace
 
+namespace {
+
+using shapes::FileMaterial;
+
+/// An .mtl material in the pbr kind's numbers (docs/scene-format.md, "Mesh files").
+FileMaterial fileMaterial(const tinyobj::material_t& m) {
+    auto number = [](tinyobj::real_t v, double lo, double hi, double otherwise) { return std::isfinite(v) ? std::clamp(double(v), lo, hi) : otherwise; };
+    auto rgb = [&](const tinyobj::real_t* c, double hi) { return glm::dvec3(number(c[0], 0, hi, 0), number(c[1], 0, hi, 0), number(c[2], 0, hi, 0)); };
+    FileMaterial f;
+    f.name = m.name;
+    f.baseColor = rgb(m.diffuse, 1);
+    // Ks: the dielectric's F0 = 0.08 mean(Ks) (Blender's "specular" = mean(Ks), F0 = 0.08 specular), as an ior
+    const glm::dvec3 ks = rgb(m.specular, 1);
+    const double sqrtF0 = std::sqrt(0.08 * (ks.x + ks.y + ks.z) / 3);
+    f.ior = (1 + sqrtF0) / (1 - sqrtF0);
+    // Ns: the Phong exponent whose lobe is as wide as GGX alpha = sqrt(2 / (Ns + 2)) (Walter et al. 2007)
+    f.roughness = std::sqrt(std::sqrt(2 / (number(m.shininess, 0, 1e6, 1) + 2)));
+    // The PBR extension's Pr and Pm, when the file uses them (tinyobjloader reads 0 when absent)
+    if (m.roughness > 0 || m.metallic > 0) {
+        f.roughness = number(m.roughness, 0, 1, 0.5);
+        f.metallic = number(m.metallic, 0, 1, 0);
+    }
+    f.emission = rgb(m.emission, 1e9);
+    f.opacity = number(m.dissolve, 0, 1, 1);
+    if (m.illum == 5) {  // a mirror, tinted by Ks
+        f.metallic = 1;
+        f.roughness = 0;
+        f.baseColor = ks == glm::dvec3(0) ? glm::dvec3(1) : ks;
+    } else if (m.illum == 7) {  // glass: refraction with Ni, tinted by Tf
+        const glm::dvec3 tf = rgb(m.transmittance, 1);
+        f.metallic = 0;
+        f.roughness = 0;
+        f.transmission = 1;
+        f.ior = number(m.ior, 1, 10, 1.5);
+        f.baseColor = tf == glm::dvec3(0) ? glm::dvec3(1) : tf;
+    }
+    return f;
+}
+
+/// The triangles of \p whole whose material is \p id, as a mesh of their own.
+std::shared_ptr<const MeshData> trianglesWith(const MeshData& whole, const std::vector<int>& materialOf, int id) {
+    auto part = std::make_shared<MeshData>();
+    part->twoSided = whole.twoSided;
+    std::vector<unsigned> vertexOf(whole.positions.size(), ~0u);
+    for (std::size_t t = 0; t < materialOf.size(); ++t) {
+        if (materialOf[t] != id) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const unsigned v = whole.indices[3 * t + k];
+            if (vertexOf[v] == ~0u) {
+                vertexOf[v] = unsigned(part->positions.size());
+                part->positions.push_back(whole.positions[v]);
+                if (!whole.normals.empty()) part->normals.push_back(whole.normals[v]);
+            }
+            part->indices.push_back(vertexOf[v]);
+        }
+    }
+    return part;
+}
+
+}  // namespace
+
 LoadProgress progressFromEnvironment() {
     LoadProgress progress;
     const char* value = std::getenv("KEYRAY_PROGRESS");
@@ -306,6 +367,8 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     groupOf.reserve(faces);
     areaNormal.reserve(faces);
     std::vector<std::size_t> materialUse(materials.size(), 0);
+    std::vector<int> materialOf;  // per kept triangle: its .mtl material, or -1
+    materialOf.reserve(faces);
     std::size_t face = 0;
     for (const tinyobj::shape_t& shape : shapes) {
         const auto& m = shape.mesh;
@@ -336,8 +399,9 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             }
             groupOf.push_back(f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0);
             areaNormal.push_back(n);
-            if (f < m.material_ids.size() && m.material_ids[f] >= 0 && std::size_t(m.material_ids[f]) < materials.size())
-                ++materialUse[std::size_t(m.material_ids[f])];
+            const bool hasMaterial = f < m.material_ids.size() && m.material_ids[f] >= 0 && std::size_t(m.material_ids[f]) < materials.size();
+            if (hasMaterial) ++materialUse[std::size_t(m.material_ids[f])];
+            materialOf.push_back(hasMaterial ? m.material_ids[f] : -1);
         }
     }
     const std::size_t triangles = groupOf.size();
@@ -449,8 +513,56 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         const tinyobj::material_t& mat = materials[std::size_t(most - materialUse.begin())];
         mesh->defaultColor = glm::dvec3(mat.diffuse[0], mat.diffuse[1], mat.diffuse[2]);
     }
+    // The materials: the file's one, or a part per material
+    std::vector<int> used;
+    for (int id : materialOf)
+        if (std::find(used.begin(), used.end(), id) == used.end()) used.push_back(id);
+    auto materialOfId = [&](int id) { return id >= 0 ? std::optional<FileMaterial>(fileMaterial(materials[std::size_t(id)])) : std::nullopt; };
+    if (used.size() == 1) mesh->material = materialOfId(used[0]);
+    else
+        for (int id : used) mesh->parts.push_back({materialOfId(id), trianglesWith(*mesh, materialOf, id)});
     report.finish();
     return mesh;
+}
+
+materials::Pbr pbrMaterial(const shapes::FileMaterial& material) {
+    materials::Pbr pbr;
+    pbr.baseColor = ColorChannel(material.baseColor);
+    pbr.metallic = ScalarChannel(material.metallic);
+    pbr.roughness = ScalarChannel(material.roughness);
+    pbr.emission = ColorChannel(material.emission);
+    pbr.transmission = ScalarChannel(material.transmission);
+    pbr.ior = ScalarChannel(material.ior);
+    return pbr;
+}
+
+std::vector<ObjectDesc> splitByMaterial(ObjectDesc& object, int index) {
+    const auto* shape = object.shape.as<shapes::Mesh>();
+    const std::shared_ptr<const MeshData> whole = object.shape.mesh();
+    if (!shape || !whole) return {};
+    const shapes::Mesh original = *shape;
+    std::vector<ObjectDesc> children;
+    for (std::size_t i = 0; i < whole->parts.size(); ++i) {
+        const shapes::MeshPart& part = whole->parts[i];
+        const std::string name = part.material ? part.material->name : "default";
+        shapes::Mesh piece = original;
+        piece.file = original.file + "#" + name;  // a shape of its own: equal only to the same part
+        piece.mesh = part.mesh;
+        MaterialDesc material;
+        if (part.material) material.kind = pbrMaterial(*part.material);
+        if (i == 0) {
+            object.shape.kind = piece;
+            object.material = material;
+            continue;
+        }
+        ObjectDesc child;
+        child.name = object.name + "#" + name;
+        child.shape.kind = piece;
+        child.material = material;
+        child.parent = index;
+        children.push_back(std::move(child));
+    }
+    return children;
 }
 
 std::vector<BezierPatch> readBezierPatches(const std::string& path) {

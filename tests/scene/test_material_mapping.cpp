@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -135,6 +136,93 @@ TEST(GltfMaterials, KhronosSampleModelsKeepTheirFactors) {
     // factors left at 1 (scaled by its metallic-roughness texture), one-sided
     const SceneDesc helmet = parseScene("keyray: 1\nobjects:\n  - {name: helmet, gltf: " + data + "DamagedHelmet/DamagedHelmet.glb}\n", "scene.yaml", dir.path().string());
     expectPbr(pbrOf(helmet.objects.back()).evaluate(0), {glm::dvec3(1), 1, 1, glm::dvec3(1), 1, 0, 1.5, 0});
+}
+
+// --- OBJ and .mtl ---
+
+const char* kMtl = R"(newmtl red
+Kd 0.8 0.1 0.1
+Ks 0.5 0.5 0.5
+Ns 98
+d 0.5
+illum 2
+newmtl mirror
+Kd 0.1 0.1 0.1
+Ks 0.9 0.8 0.7
+illum 5
+newmtl glass
+Tf 0.9 1 0.95
+Ni 1.33
+illum 7
+newmtl metal
+Kd 0.2 0.3 0.4
+Pr 0.35
+Pm 1
+Ke 2 1 0
+)";
+
+/// Four triangles, one per material of kMtl (or the first \p used of them), in that order.
+std::string objWith(int used) {
+    std::string obj = "mtllib m.mtl\n";
+    const char* names[] = {"red", "mirror", "glass", "metal"};
+    for (int t = 0; t < 4; ++t) {
+        obj += "v " + std::to_string(t) + " 0 0\nv " + std::to_string(t + 1) + " 0 0\nv " + std::to_string(t) + " 1 0\n";
+        obj += std::string("usemtl ") + names[t < used ? t : used - 1] + "\nf " + std::to_string(3 * t + 1) + " " +
+               std::to_string(3 * t + 2) + " " + std::to_string(3 * t + 3) + "\n";
+    }
+    return obj;
+}
+
+TEST(ObjMaterials, EachMaterialBecomesAPartWithItsPbrNumbers) {
+    const TempDir dir("obj-materials");
+    dir.write("m.mtl", kMtl);
+    dir.write("m.obj", objWith(4));
+    const SceneDesc s = parseScene("keyray: 1\nobjects:\n  - {name: m, shape: {type: mesh, file: m.obj}, position: [0, 1, 0]}\n"
+                                   "  - {name: whole, shape: {type: mesh, file: m.obj}, material: {type: diffuse}}\n",
+                                   "scene.yaml", dir.path().string());
+    // m keeps the first material's triangles; a child per other material, in order of first use
+    ASSERT_EQ(s.objects.size(), 5u);
+    EXPECT_EQ(s.objects[1].name, "m#mirror");
+    EXPECT_EQ(s.objects[2].name, "m#glass");
+    EXPECT_EQ(s.objects[3].name, "m#metal");
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(s.objects[std::size_t(i)].shape.mesh()->triangleCount(), 1u) << i;
+    for (int i = 1; i < 4; ++i) EXPECT_EQ(s.objects[std::size_t(i)].parent, 0) << i;
+    // Kd; Ks 0.5 -> F0 = 0.08 x 0.5 = 0.04 -> ior 1.5; Ns 98 -> alpha = sqrt(2 / 100), roughness = sqrt(alpha)
+    const PbrState red = pbrOf(s.objects[0]).evaluate(0);
+    EXPECT_NEAR(red.ior, 1.5, 1e-9);
+    EXPECT_NEAR(red.roughness, std::sqrt(std::sqrt(0.02)), 1e-9);
+    expectPbr(red, {glm::dvec3(0.8f, 0.1f, 0.1f), 0, red.roughness, glm::dvec3(0), 1, 0, red.ior, 1});
+    EXPECT_EQ(s.objects[0].shape.mesh(), s.objects[4].shape.mesh()->parts[0].mesh);
+    ASSERT_TRUE(s.objects[4].shape.mesh()->parts[0].material);
+    EXPECT_EQ(s.objects[4].shape.mesh()->parts[0].material->opacity, 0.5);  // d, kept for cut-outs
+    // illum 5: a mirror tinted by Ks
+    expectPbr(pbrOf(s.objects[1]).evaluate(0), {glm::dvec3(0.9f, 0.8f, 0.7f), 1, 0, glm::dvec3(0), 1, 0, pbrOf(s.objects[1]).evaluate(0).ior, 1});
+    // illum 7: glass with Ni, tinted by Tf
+    expectPbr(pbrOf(s.objects[2]).evaluate(0), {glm::dvec3(0.9f, 1, 0.95f), 0, 0, glm::dvec3(0), 1, 1, 1.33f, 1});
+    // The PBR extension: Pr, Pm; Ke is emission
+    const PbrState metal = pbrOf(s.objects[3]).evaluate(0);
+    expectPbr(metal, {glm::dvec3(0.2f, 0.3f, 0.4f), 1, 0.35f, glm::dvec3(2, 1, 0), 1, 0, metal.ior, 1});
+    // A material given in the scene: one object, the whole mesh
+    EXPECT_EQ(s.objects[4].name, "whole");
+    EXPECT_EQ(s.objects[4].shape.mesh()->triangleCount(), 4u);
+    EXPECT_TRUE(s.objects[4].material.as<materials::Diffuse>());
+}
+
+TEST(ObjMaterials, OneMaterialIsTheObjectsAndNoMtlKeepsTheDefault) {
+    const TempDir dir("obj-one-material");
+    dir.write("m.mtl", kMtl);
+    dir.write("one.obj", objWith(1));
+    dir.write("none.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const SceneDesc s = parseScene("keyray: 1\nobjects:\n  - {name: one, shape: {type: mesh, file: one.obj}}\n"
+                                   "  - {name: tinted, shape: {type: mesh, file: one.obj}, color: [0, 1, 0]}\n"
+                                   "  - {name: none, shape: {type: mesh, file: none.obj}}\n",
+                                   "scene.yaml", dir.path().string());
+    ASSERT_EQ(s.objects.size(), 3u);
+    EXPECT_EQ(s.objects[0].shape.mesh()->triangleCount(), 4u);
+    EXPECT_EQ(pbrOf(s.objects[0]).evaluate(0).baseColor, glm::dvec3(0.8f, 0.1f, 0.1f));
+    EXPECT_EQ(pbrOf(s.objects[1]).evaluate(0).baseColor, glm::dvec3(0, 1, 0));  // the object's colour wins
+    ASSERT_TRUE(s.objects[2].material.as<materials::Diffuse>());
+    EXPECT_EQ(s.objects[2].material.color()->value(0), glm::dvec3(0.8));
 }
 
 }  // namespace

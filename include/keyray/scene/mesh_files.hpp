@@ -40,6 +40,14 @@ LoadProgress progressFromEnvironment();
 std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::Smoothing& smoothing = {},
                                         const LoadProgress& progress = {});
 
+/// The pbr material of a mesh file's material.
+materials::Pbr pbrMaterial(const shapes::FileMaterial& material);
+
+/// Splits an object whose mesh file has several materials (MeshData::parts): the object keeps the
+/// first material's triangles, with that material; each other material's triangles become a child
+/// object `OBJECT#MATERIAL` (its parent \p index, at the object's origin). Returns the children.
+std::vector<ObjectDesc> splitByMaterial(ObjectDesc& object, int index);
+
 /// One bicubic Bézier patch: 16 control points, row by row (index 4 i + j).
 using BezierPatch = std::array<glm::dvec3, 16>;
 

@@ -12,10 +12,32 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace keyray::shapes {
+
+/// A material read with a mesh file (an OBJ's .mtl), already in the numbers of the pbr material kind
+/// (docs/scene-format.md, "Mesh files", says how each .mtl key maps).
+struct FileMaterial {
+    std::string name;
+    glm::dvec3 baseColor{1};
+    double metallic = 0;
+    double roughness = 0.5;
+    glm::dvec3 emission{0};
+    double transmission = 0;
+    double ior = 1.5;
+    double opacity = 1;  ///< `d` (or 1 - `Tr`), for alpha cut-outs; not rendered by the pbr kind itself
+};
+
+struct MeshData;
+
+/// The triangles of a mesh file that share one material (none: faces before any `usemtl`).
+struct MeshPart {
+    std::optional<FileMaterial> material;
+    std::shared_ptr<const MeshData> mesh;
+};
 
 /// Triangles of a mesh file in object space, checked when loaded (indices in range, numbers finite, no
 /// degenerate triangles). Shared by every object that uses the same file.
@@ -26,6 +48,8 @@ struct MeshData {
     bool twoSided = false;           ///< an open surface, shaded from both sides
     std::size_t droppedTriangles = 0;  ///< degenerate triangles left out when the file was read
     std::optional<glm::dvec3> defaultColor;  ///< the file's own diffuse colour (an OBJ's .mtl), if any
+    std::optional<FileMaterial> material;    ///< the file's material, when every triangle has the same one
+    std::vector<MeshPart> parts;             ///< per material, in order of first use, when triangles have several
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
