@@ -147,6 +147,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
+    tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp
   )
@@ -163,13 +164,14 @@ if(KEYRAY_BUILD_TESTS)
   endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
+    tests/render/test_pbr.cpp
     tests/render/test_outputs.cpp tests/render/test_texturing.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path uv_orientation)
+  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()

@@ -179,6 +179,38 @@ std::optional<TextureRef> textureOf(const std::string& path, const tinygltf::Mod
     return ref;
 }
 
+/// The textures of glTF material \p index, in the pbr kind's parameter names: base colour (its A the
+/// alpha, as alphaMode says), metallic (B) and roughness (G) of the metal-roughness texture, emission,
+/// and the normal map with its scale. Each texture multiplies its factor (the kind's parameter).
+MaterialTextures gltfTextures(const std::string& path, const tinygltf::Model& model, const EmbeddedImages& embedded, int index) {
+    const tinygltf::Material& material = model.materials[std::size_t(index)];
+    const auto& pbr = material.pbrMetallicRoughness;
+    const std::string what = "material " + std::to_string(index);
+    MaterialTextures textures;
+    const auto base = textureOf(path, model, embedded, pbr.baseColorTexture, TextureColorSpace::Srgb, what + " baseColorTexture");
+    if (base) textures.params.push_back({"base_color", *base});
+    if (auto mr = textureOf(path, model, embedded, pbr.metallicRoughnessTexture, TextureColorSpace::Linear, what + " metallicRoughnessTexture")) {
+        mr->channel = 2;  // metallic is B
+        textures.params.push_back({"metallic", *mr});
+        mr->channel = 1;  // roughness G
+        textures.params.push_back({"roughness", *mr});
+    }
+    if (auto emissive = textureOf(path, model, embedded, material.emissiveTexture, TextureColorSpace::Srgb, what + " emissiveTexture"))
+        textures.params.push_back({"emission", *emissive});
+    if (auto normal = textureOf(path, model, embedded, material.normalTexture, TextureColorSpace::Linear, what + " normalTexture"))
+        textures.normalMap = NormalMap{*normal, material.normalTexture.scale};
+    // Alpha: the base colour's A (factor x texture), used as alphaMode says
+    Alpha& alpha = textures.alpha;
+    alpha.mode = material.alphaMode == "MASK" ? AlphaMode::Mask : material.alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
+    alpha.cutoff = material.alphaCutoff;
+    alpha.factor = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
+    if (base && alpha.mode != AlphaMode::Opaque) {
+        alpha.texture = *base;
+        alpha.texture->channel = 3;
+    }
+    return textures;
+}
+
 std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model& m, int index) {
     const tinygltf::Accessor& a = m.accessors.at(std::size_t(index));
     const tinygltf::BufferView& view = m.bufferViews.at(std::size_t(a.bufferView));
@@ -194,6 +226,38 @@ std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model
         out[i] = v;
     }
     return out;
+}
+
+/// A number of a material extension's object, or \p otherwise when the extension or the number is absent.
+double extensionNumber(const tinygltf::Material& material, const char* extension, const char* key, double otherwise) {
+    const auto found = material.extensions.find(extension);
+    if (found == material.extensions.end() || !found->second.IsObject() || !found->second.Has(key)) return otherwise;
+    const tinygltf::Value& value = found->second.Get(key);
+    return value.IsNumber() && std::isfinite(value.GetNumberAsDouble()) ? value.GetNumberAsDouble() : otherwise;
+}
+
+/// A glTF material as keyray's pbr kind: the metallic-roughness factors, the emissive factor times
+/// KHR_materials_emissive_strength, KHR_materials_transmission, KHR_materials_ior and doubleSided, each
+/// clamped into the kind's range. Other extensions are ignored.
+materials::Pbr pbrMaterial(const tinygltf::Material& material) {
+    const auto& factors = material.pbrMetallicRoughness;
+    auto unit = [](double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 1.0; };
+    auto rgb = [](const std::vector<double>& v, double otherwise) {
+        if (v.size() < 3) return glm::dvec3(otherwise);
+        glm::dvec3 c(v[0], v[1], v[2]);
+        for (int k = 0; k < 3; ++k) c[k] = std::isfinite(c[k]) ? std::max(0.0, c[k]) : otherwise;
+        return c;
+    };
+    materials::Pbr pbr;
+    pbr.baseColor = ColorChannel(glm::min(rgb(factors.baseColorFactor, 1), glm::dvec3(1)));
+    pbr.metallic = ScalarChannel(unit(factors.metallicFactor));
+    pbr.roughness = ScalarChannel(unit(factors.roughnessFactor));
+    pbr.emission = ColorChannel(glm::min(rgb(material.emissiveFactor, 0), glm::dvec3(1)));
+    pbr.emissionStrength = ScalarChannel(std::clamp(extensionNumber(material, "KHR_materials_emissive_strength", "emissiveStrength", 1), 0.0, 1e9));
+    pbr.transmission = ScalarChannel(unit(extensionNumber(material, "KHR_materials_transmission", "transmissionFactor", 0)));
+    pbr.ior = ScalarChannel(std::clamp(extensionNumber(material, "KHR_materials_ior", "ior", 1.5), 1.0, 10.0));
+    pbr.doubleSided = ScalarChannel(material.doubleSided ? 1.0 : 0.0);
+    return pbr;
 }
 
 anim::Interpolation interpolationOf(const std::string& path, const std::string& name) {
@@ -337,41 +401,10 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             shape.mesh = built[p];
             part.shape.kind = shape;
             part.parent = objectOfNode[int(n)];
-            if (prim.material >= 0 && std::size_t(prim.material) < model.materials.size()) {
-                const auto& pbr = model.materials[std::size_t(prim.material)].pbrMetallicRoughness;
-                const std::string what = "material " + std::to_string(prim.material);
-                const auto baseTexture = textureOf(path, model, embedded, pbr.baseColorTexture, TextureColorSpace::Srgb, what + " baseColorTexture");
-                if (baseTexture) part.material.textures.params.push_back({"color", *baseTexture});
-                // Alpha: the base colour's A (factor x texture), used as alphaMode says
-                const std::string& alphaMode = model.materials[std::size_t(prim.material)].alphaMode;
-                Alpha& alpha = part.material.textures.alpha;
-                alpha.mode = alphaMode == "MASK" ? AlphaMode::Mask : alphaMode == "BLEND" ? AlphaMode::Blend : AlphaMode::Opaque;
-                alpha.cutoff = model.materials[std::size_t(prim.material)].alphaCutoff;
-                alpha.factor = pbr.baseColorFactor.size() == 4 ? pbr.baseColorFactor[3] : 1.0;
-                if (baseTexture && alpha.mode != AlphaMode::Opaque) {
-                    alpha.texture = *baseTexture;
-                    alpha.texture->channel = 3;
-                }
-                const tinygltf::Material& material = model.materials[std::size_t(prim.material)];
-                if (auto normal = textureOf(path, model, embedded, material.normalTexture, TextureColorSpace::Linear, what + " normalTexture"))
-                    part.material.textures.normalMap = NormalMap{*normal, material.normalTexture.scale};
-                if (pbr.metallicFactor >= 0.5)
-                    if (auto mr = textureOf(path, model, embedded, pbr.metallicRoughnessTexture, TextureColorSpace::Linear, what + " metallicRoughnessTexture")) {
-                        mr->channel = 1;  // roughness is G (metallic, B, chose the kind)
-                        part.material.textures.params.push_back({"roughness", *mr});
-                    }
-                const glm::dvec3 base(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2]);
-                if (pbr.metallicFactor >= 0.5) {
-                    materials::Metal metal;
-                    metal.color = ColorChannel(base);
-                    metal.roughness = ScalarChannel(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
-                    part.material.kind = metal;
-                } else {
-                    materials::Diffuse diffuse;
-                    diffuse.color = ColorChannel(base);
-                    part.material.kind = diffuse;
-                }
-            }
+            // A primitive without a material gets the spec's default one (tinygltf's Material defaults)
+            const bool hasMaterial = prim.material >= 0 && std::size_t(prim.material) < model.materials.size();
+            part.material.kind = pbrMaterial(hasMaterial ? model.materials[std::size_t(prim.material)] : tinygltf::Material());
+            if (hasMaterial) part.material.textures = gltfTextures(path, model, embedded, prim.material);
             objects.push_back(part);
         }
     }

@@ -128,9 +128,11 @@ TEST(Textures, ObjTextureCoordinatesAreFlippedToGltfsConventionAndSplitAtSeams) 
     }
     // The split vertex keeps one smooth normal on both sides of the seam
     EXPECT_EQ(mesh->normals[mesh->indices[2]], mesh->normals[mesh->indices[4]]);
-    ASSERT_EQ(mesh->defaultTextures.params.size(), 1u);
-    EXPECT_EQ(mesh->defaultTextures.params[0].param, "color");
-    EXPECT_EQ(mesh->defaultTextures.params[0].texture.path, (dir.path / "paint.png").string());
+    ASSERT_TRUE(mesh->material);
+    const MaterialTextures& textures = mesh->material->textures;
+    ASSERT_EQ(textures.params.size(), 1u);
+    EXPECT_EQ(textures.params[0].param, "base_color");  // of the pbr material .mtl materials become
+    EXPECT_EQ(textures.params[0].texture.path, (dir.path / "paint.png").string());
     // An object using the file without a material of its own gets the texture
     const SceneDesc scene = parseScene("keyray: 1\nobjects:\n  - {name: m, shape: {type: mesh, file: t.obj}}\n", "scene.yaml", dir.path.string());
     EXPECT_EQ(scene.objects[0].material.textures.params.size(), 1u);
@@ -173,7 +175,7 @@ TEST(Textures, GltfTexCoordsSamplersAndEmbeddedImagesOfTheUvTestModel) {
         }
         for (const TexturedParam& p : o.material.textures.params) {
             ++textured;
-            EXPECT_EQ(p.param, "color");
+            EXPECT_EQ(p.param, "base_color");  // of the pbr material glTF materials become
             ASSERT_TRUE(p.texture.bytes) << o.name;  // the GLB's own image, kept as its encoded bytes
             EXPECT_EQ(p.texture.path, model + "#image0.png");
             EXPECT_EQ(p.texture.colorSpace, TextureColorSpace::Srgb);
@@ -208,12 +210,12 @@ materials:
     dir.write("t.mtl", "newmtl cut\nd 0.9\nmap_d leaf.png\nnewmtl glassy\nd 0.25\n");
     const std::string cut = dir.write("cut.obj", "mtllib t.mtl\nusemtl cut\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
     const std::string glassy = dir.write("glassy.obj", "mtllib t.mtl\nusemtl glassy\nv 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n");
-    const Alpha cutAlpha = loadObj(cut)->defaultTextures.alpha;
+    const Alpha cutAlpha = loadObj(cut)->material->textures.alpha;
     EXPECT_EQ(cutAlpha.mode, AlphaMode::Mask);
     EXPECT_NEAR(cutAlpha.factor, 0.9, 1e-6);
     ASSERT_TRUE(cutAlpha.texture);
     EXPECT_EQ(cutAlpha.texture->channel, 0);
-    const Alpha glassyAlpha = loadObj(glassy)->defaultTextures.alpha;
+    const Alpha glassyAlpha = loadObj(glassy)->material->textures.alpha;
     EXPECT_EQ(glassyAlpha.mode, AlphaMode::Blend);
     EXPECT_NEAR(glassyAlpha.factor, 0.25, 1e-6);
 }
