@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -218,6 +219,72 @@ materials:
     const Alpha glassyAlpha = loadObj(glassy)->material->textures.alpha;
     EXPECT_EQ(glassyAlpha.mode, AlphaMode::Blend);
     EXPECT_NEAR(glassyAlpha.factor, 0.25, 1e-6);
+}
+
+/// A 1 x 1 opaque PNG, base64 (the smallest valid image).
+const char* kPixelPng = "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mP8z8BQDwAEhQGAhKmMIQAAAABJRU5ErkJggg==";
+
+TEST(Textures, GltfDataUriImagesTransformsSamplersAndSecondUvSets) {
+    Folder dir;
+    // A triangle with TEXCOORD_0 and TEXCOORD_1; its base colour texture reads set 1 through a
+    // KHR_texture_transform, its normal texture set 0, a mirrored-repeat/clamp sampler, the image a data: URI
+    const float data[15] = {0, 0, 0, 1, 0, 0, 0, 1, 0, /* uv0 */ 0, 0, 1, 0, 0, 1};
+    const float uv1[6] = {0.5f, 0.5f, 1, 0.5f, 0.5f, 1};
+    std::ofstream bin(dir.path / "t.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(data), sizeof data);
+    bin.write(reinterpret_cast<const char*>(uv1), sizeof uv1);
+    bin.close();
+    dir.write("t.gltf", std::string(R"({
+  "asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_transform"],
+  "buffers": [{"uri": "t.bin", "byteLength": 84}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 60, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+                {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}],
+  "images": [{"uri": "data:image/png;base64,)") + kPixelPng + R"("}],
+  "samplers": [{"wrapS": 33648, "wrapT": 33071}],
+  "textures": [{"source": 0, "sampler": 0}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1,
+                   "extensions": {"KHR_texture_transform": {"offset": [0.25, 0.5], "rotation": 1.5, "scale": [2, 3]}}}},
+                 "normalTexture": {"index": 0, "scale": 0.5}, "alphaMode": "MASK", "alphaCutoff": 0.25}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 2}, "material": 0}]}],
+  "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0
+})");
+    const std::vector<std::string> before = {"t.bin", "t.gltf"};
+    const SceneDesc scene = parseScene("keyray: 1\nobjects:\n  - {name: t, gltf: t.gltf}\n", "scene.yaml", dir.path.string());
+    const ObjectDesc* part = nullptr;
+    for (const ObjectDesc& o : scene.objects)
+        if (o.shape.mesh()) part = &o;
+    ASSERT_TRUE(part);
+    const auto mesh = part->shape.mesh();
+    ASSERT_EQ(mesh->attributes.uv[1].size(), 3u);
+    EXPECT_EQ(mesh->attributes.uv[1][1], glm::vec2(1, 0.5f));
+    const MaterialTextures& t = part->material.textures;
+    ASSERT_EQ(t.params.size(), 1u);
+    const TextureRef& base = t.params[0].texture;
+    EXPECT_EQ(t.params[0].param, "base_color");
+    ASSERT_TRUE(base.bytes);  // the data: URI's PNG, decoded from base64 into memory
+    EXPECT_GT(base.bytes->size(), 60u);
+    EXPECT_EQ(base.texCoord, 1);
+    EXPECT_EQ(base.wrapS, TextureWrap::Mirror);
+    EXPECT_EQ(base.wrapT, TextureWrap::Clamp);
+    EXPECT_EQ(base.transform.offset, glm::dvec2(0.25, 0.5));
+    EXPECT_EQ(base.transform.scale, glm::dvec2(2, 3));
+    EXPECT_EQ(base.transform.rotation, 1.5);
+    ASSERT_TRUE(t.normalMap);
+    EXPECT_EQ(t.normalMap->scale, 0.5);
+    EXPECT_EQ(t.normalMap->texture.colorSpace, TextureColorSpace::Linear);
+    EXPECT_EQ(t.normalMap->texture.texCoord, 0);
+    EXPECT_EQ(t.alpha.mode, AlphaMode::Mask);
+    EXPECT_EQ(t.alpha.cutoff, 0.25);
+    ASSERT_TRUE(t.alpha.texture);
+    EXPECT_EQ(t.alpha.texture->channel, 3);
+    // Nothing was written beside the model
+    std::vector<std::string> after;
+    for (const auto& entry : fs::directory_iterator(dir.path)) after.push_back(entry.path().filename().string());
+    std::sort(after.begin(), after.end());
+    EXPECT_EQ(after, before);
 }
 
 TEST(Textures, ModelTexturePathsResolveAgainstTheModelsFolderWithEscapesDecoded) {
