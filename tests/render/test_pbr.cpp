@@ -186,6 +186,21 @@ TEST(Pbr, SmoothThinWallLetsLightStraightThroughFromEitherSide) {
     }
 }
 
+TEST(Pbr, ALobeOfProbabilityZeroIsNeverChosen) {
+    // uLobe just below 1: with no transmission lobe the sample must not fall into it by rounding (its
+    // weight would be 0 / 0); the same for smooth and rough, dielectric and metal
+    for (const auto& state : {pbr(glm::dvec3(0.5), 0, 0), pbr(glm::dvec3(0.5), 0, 0.5), pbr(glm::dvec3(0.5), 1, 0),
+                              pbr(glm::dvec3(0.5), 0.3, 0.2)}) {
+        const Bsdf bsdf(state);
+        for (float uLobe : {0.0f, 0.5f, 0.99999994f}) {
+            BsdfSample s;
+            if (!bsdf.sample(direction(30, 0.5), {0.3f, 0.6f}, uLobe, s)) continue;
+            EXPECT_GT(s.wi.z, 0) << "uLobe " << uLobe;
+            EXPECT_TRUE(std::isfinite(s.weight.x) && std::isfinite(s.weight.y) && std::isfinite(s.weight.z)) << "uLobe " << uLobe;
+        }
+    }
+}
+
 TEST(Pbr, EmissionIsColourTimesStrength) {
     materials::Pbr kind;
     kind.emission = scene::ColorChannel(glm::dvec3(1, 0.5, 0.25));

@@ -132,8 +132,9 @@ struct Pbr {
             }
             if (wo.z <= 0) return false;
             const Lobes p = lobes(wo);
-            const bool diffuse = uLobe >= p.specular && uLobe < p.specular + p.diffuse;
-            const bool transmitted = uLobe >= p.specular + p.diffuse;
+            // (a lobe of probability 0 is never chosen, whatever the rounding of the sums)
+            const bool diffuse = p.diffuse > 0 && uLobe >= p.specular && uLobe < p.specular + p.diffuse;
+            const bool transmitted = p.transmission > 0 && uLobe >= p.specular + p.diffuse;
             if (delta_ && !diffuse) {
                 // A mirror reflection, or straight through the wall
                 const float fd = dielectricFresnel(wo.z);

@@ -41,7 +41,7 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
 
 struct Mesh {
     static constexpr std::string_view kName = "mesh";
-    static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl colour as the default).";
+    static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl materials as pbr materials).";
     static constexpr MeshSource kSource = MeshSource::Obj;
     std::string file;                   ///< resolved path (or a glTF mesh's name, for imported meshes)
     Smoothing smooth;                   ///< shading where the file gives no normals
