@@ -67,31 +67,35 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
             if (textures && textures->textured(instance.object)) {
                 ObjectEmitter object{glm::vec3(emitted), p.area(), !p.sphere && p.mesh.twoSided && bothSides, &instance, &p, textures, &material, {}};
                 if (!p.sphere) {
-                    // Each triangle's power: its area times its mean emitted luminance, the texture read
-                    // at the centroid with a footprint as wide as the triangle's UVs
-                    const TriangleMesh& m = p.mesh;
-                    float total = 0;
-                    for (std::size_t t = 0; t < m.triangleCount(); ++t) {
-                        const unsigned* v = &m.indices[3 * t];
-                        SurfaceHit centre{};
-                        RenderScene::surfaceUv(m, unsigned(t), 1.0f / 3, 1.0f / 3, centre.uv);
-                        centre.color = glm::vec4(1);
-                        if (!m.attributes.colors.empty())
-                            centre.color = (m.attributes.colors[v[0]] + m.attributes.colors[v[1]] + m.attributes.colors[v[2]]) / 3.0f;
-                        UvDerivatives d;
-                        if (!m.attributes.uv[0].empty()) {
-                            const glm::vec2 a = m.attributes.uv[0][v[0]], b = m.attributes.uv[0][v[1]], c = m.attributes.uv[0][v[2]];
-                            d.dudx = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
-                            d.dvdy = std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y});
+                    object.powerCdf = textures->emitterPower(instance.object, [&] {
+                        // Each triangle's power: its area times its mean emitted luminance, the texture
+                        // read at the centroid with a footprint as wide as the triangle's UVs
+                        std::vector<float> cdf;
+                        const TriangleMesh& m = p.mesh;
+                        float total = 0;
+                        for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+                            const unsigned* v = &m.indices[3 * t];
+                            SurfaceHit centre{};
+                            RenderScene::surfaceUv(m, unsigned(t), 1.0f / 3, 1.0f / 3, centre.uv);
+                            centre.color = glm::vec4(1);
+                            if (!m.attributes.colors.empty())
+                                centre.color = (m.attributes.colors[v[0]] + m.attributes.colors[v[1]] + m.attributes.colors[v[2]]) / 3.0f;
+                            UvDerivatives d;
+                            if (!m.attributes.uv[0].empty()) {
+                                const glm::vec2 a = m.attributes.uv[0][v[0]], b = m.attributes.uv[0][v[1]], c = m.attributes.uv[0][v[2]];
+                                d.dudx = std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x});
+                                d.dvdy = std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y});
+                            }
+                            scene::MaterialState local = material;
+                            textures->apply(instance.object, centre, d, local);
+                            const glm::dvec3 e = scene::emission(local);
+                            const float areaT = p.areaCdf[t] - (t ? p.areaCdf[t - 1] : 0);
+                            total += areaT * float(std::max(0.0, 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b));
+                            cdf.push_back(total);
                         }
-                        scene::MaterialState local = material;
-                        textures->apply(instance.object, centre, d, local);
-                        const glm::dvec3 e = scene::emission(local);
-                        const float areaT = p.areaCdf[t] - (t ? p.areaCdf[t - 1] : 0);
-                        total += areaT * float(std::max(0.0, 0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b));
-                        object.powerCdf.push_back(total);
-                    }
-                    if (!(total > 0)) continue;  // a texture that is black everywhere: no light
+                        return cdf;
+                    });
+                    if (object.powerCdf.empty() || !(object.powerCdf.back() > 0)) continue;  // black everywhere: no light
                 }
                 emitter.emplace(std::move(object));
                 emitterOf_[i] = int(lights_.size());

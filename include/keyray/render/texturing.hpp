@@ -11,7 +11,9 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -88,6 +90,18 @@ public:
 
     const io::TextureSystem& system() const { return *system_; }
 
+    /// The triangle power table of a textured emitter, made by \p make the first time it is asked for and
+    /// kept for later frames (LightSet is rebuilt every frame; the textures do not change). Kept from the
+    /// first frame's factors: an animated factor then samples slightly worse, never with bias (a
+    /// triangle whose table entry is zero is still found by BSDF rays, at full MIS weight).
+    template <typename Make>
+    const std::vector<float>& emitterPower(int object, Make&& make) const {
+        std::lock_guard<std::mutex> lock(powerMutex_);
+        auto found = power_.find(object);
+        if (found == power_.end()) found = power_.emplace(object, make()).first;
+        return found->second;
+    }
+
 private:
     struct Binding {
         int slot;  ///< index into the kind's textureSlots()
@@ -104,6 +118,8 @@ private:
         std::optional<Binding> texture;
     };
     std::vector<AlphaBinding> alpha_;  // per object
+    mutable std::mutex powerMutex_;
+    mutable std::map<int, std::vector<float>> power_;
 };
 
 /// The value of texture \p ref at \p uv (its set already chosen) with UV derivatives \p d: transformed,
