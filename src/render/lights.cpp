@@ -120,7 +120,15 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
         lights_.push_back(Entry{std::move(*emitter), int(i)});
     }
     hasEnvironment_ = std::visit([](const auto& state) { return state.emits(); }, environment_.environment);
+    if (const auto* sky = std::get_if<environments::Sky::State>(&frame.environment); sky && hasEnvironment_) {
+        // The sky by its table, for this frame's sun; the sun, when it shows, as a light of its own
+        skyTable_ = std::make_unique<EnvironmentMap>(skyTable(*sky));
+        environment_.map = skyTable_.get();
+        if (glm::dot(sky->sunRadiance, glm::vec3(1)) > 0 && sky->sun.y > -std::sin(environments::Sky::kSunRadius))
+            sun_ = SunEmitter{sky->sun, sky->sunRadiance, sky->cosSunRadius, sky->sunCone};
+    }
     if (hasEnvironment_) lights_.push_back(Entry{environment_, -1});
+    if (sun_) lights_.push_back(Entry{*sun_, -1});
 }
 
 glm::vec3 LightSet::environment(const glm::vec3& d) const { return environment_.radiance(d); }
@@ -132,7 +140,20 @@ glm::vec3 LightSet::background(const glm::vec3& d) const {
 }
 
 float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const {
-    return hasEnvironment_ ? environment_.pdf(direction, n, selection()) : 0;
+    if (!hasEnvironment_) return 0;
+    return environment_.pdf(direction, n, selection()) + (sun_ ? sun_->pdf(direction, selection()) : 0);
+}
+
+glm::vec3 LightSet::environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const {
+    weight = 1;
+    if (!hasEnvironment_) return environment_.radiance(direction);  // nothing to weigh against
+    if (!std::holds_alternative<environments::Sky::State>(environment_.environment)) {
+        weight = powerHeuristic(bsdfPdf, pdfEnvironment(direction, n));
+        return environment_.radiance(direction);
+    }
+    glm::vec3 l = environment_.sampledRadiance(direction) * powerHeuristic(bsdfPdf, environment_.pdf(direction, n, selection()));
+    if (sun_ && sun_->contains(direction) && direction.y >= 0) l += sun_->radiance * powerHeuristic(bsdfPdf, sun_->pdf(direction, selection()));
+    return l;
 }
 
 bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
@@ -200,6 +221,7 @@ glm::vec3 LightSet::EnvironmentEmitter::radiance(const glm::vec3& d) const {
 }
 
 float LightSet::EnvironmentEmitter::pdf(const glm::vec3& direction, const glm::vec3& n, float select) const {
+    if (std::holds_alternative<environments::Sky::State>(environment)) return select * map->pdf(environments::latLongOf(direction));
     if (const auto* state = std::get_if<environments::Map::State>(&environment)) {
         if (state->sampling == environments::MapSampling::Uniform) return select / (4 * kPi);
         return select * map->pdf(state->uvOf(direction));
@@ -209,7 +231,12 @@ float LightSet::EnvironmentEmitter::pdf(const glm::vec3& direction, const glm::v
 
 bool LightSet::EnvironmentEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const {
     const auto* state = std::get_if<environments::Map::State>(&environment);
-    if (state && state->sampling == environments::MapSampling::Importance) {
+    if (std::holds_alternative<environments::Sky::State>(environment)) {
+        float pdfUv, sinTheta;
+        out.wi = environments::directionOfLatLong(map->distribution.sample(u, pdfUv), sinTheta);
+        if (!(sinTheta > 0)) return false;
+        out.pdf = select * pdfUv / (2 * kPi * kPi * sinTheta);
+    } else if (state && state->sampling == environments::MapSampling::Importance) {
         float pdfUv, sinTheta;
         const glm::vec2 uv = map->distribution.sample(u, pdfUv);
         out.wi = state->directionOf(uv, sinTheta);
@@ -224,9 +251,24 @@ bool LightSet::EnvironmentEmitter::sample(const glm::vec3& /*p*/, const glm::vec
         out.pdf = std::max(0.0f, glm::dot(out.wi, n)) / kPi * select;
     }
     out.distance = kInfinity;
-    out.radiance = radiance(out.wi);
+    out.radiance = sampledRadiance(out.wi);
     out.delta = false;
     return out.pdf > 0 && std::isfinite(out.pdf);
+}
+
+glm::vec3 LightSet::EnvironmentEmitter::sampledRadiance(const glm::vec3& d) const {
+    if (const auto* sky = std::get_if<environments::Sky::State>(&environment)) return sky->skyRadiance(d);
+    return radiance(d);
+}
+
+bool LightSet::SunEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& /*n*/, glm::vec2 u, float select, LightSample& out) const {
+    out.wi = glm::normalize(Frame(glm::vec3(direction)).toWorld(uniformCone(u, cone)));
+    out.distance = kInfinity;
+    // A direction the cone's float rounding puts just outside it, or below the horizon, brings nothing
+    out.radiance = contains(out.wi) && out.wi.y >= 0 ? radiance : glm::vec3(0);
+    out.pdf = select / (2 * kPi * cone);
+    out.delta = false;
+    return out.radiance != glm::vec3(0);
 }
 
 // --- Environment maps ---
@@ -275,7 +317,29 @@ EnvironmentMap::EnvironmentMap(environments::LatLongImage texels) : image(std::m
             cells[std::size_t(cy) * std::size_t(cw) + std::size_t(cx)] = float(sum) * sinTheta;
         }
     }
-    distribution = Distribution2D(cells.data(), std::size_t(cw), std::size_t(ch));
+    // MIS compensation (Karlik et al. 2019): the luminance less its mean over the sphere, so that light
+    // samples go where the map is brighter than average and BSDF samples (which every vertex that
+    // samples lights also takes, and which reach every direction its BSDF reflects into) carry the
+    // rest. A map without contrast (all cells at the mean) keeps the plain distribution
+    double weighted = 0, solidAngle = 0;
+    for (int cy = 0; cy < ch; ++cy) {
+        const double sinTheta = std::sin((cy + 0.5) / ch * pi<double>);
+        for (int cx = 0; cx < cw; ++cx) weighted += double(cells[std::size_t(cy) * std::size_t(cw) + std::size_t(cx)]);
+        solidAngle += sinTheta * cw;
+    }
+    const double mean = weighted / solidAngle;
+    std::vector<float> lessMean(cells.size());
+    double kept = 0;
+    for (int cy = 0; cy < ch; ++cy) {
+        const double sinTheta = std::sin((cy + 0.5) / ch * pi<double>);
+        for (int cx = 0; cx < cw; ++cx) {
+            const std::size_t i = std::size_t(cy) * std::size_t(cw) + std::size_t(cx);
+            lessMean[i] = float(std::max(0.0, double(cells[i]) - mean * sinTheta));
+            kept += double(lessMean[i]);
+        }
+    }
+    compensated = kept > 1e-6 * weighted;
+    distribution = Distribution2D(compensated ? lessMean.data() : cells.data(), std::size_t(cw), std::size_t(ch));
 }
 
 std::string EnvironmentMap::warning(const std::string& file) const {
@@ -293,6 +357,19 @@ std::string EnvironmentMap::warning(const std::string& file) const {
 float EnvironmentMap::pdf(glm::vec2 uv) const {
     const float sinTheta = std::sin(uv.y * kPi);
     return sinTheta > 0 ? distribution.pdf(uv) / (2 * kPi * kPi * sinTheta) : 0;
+}
+
+EnvironmentMap skyTable(const environments::Sky::State& sky) {
+    environments::LatLongImage table{kSkyTableWidth, kSkyTableWidth / 2, {}};
+    table.rgb.reserve(std::size_t(table.width) * std::size_t(table.height) * 3);
+    for (int y = 0; y < table.height; ++y)
+        for (int x = 0; x < table.width; ++x) {
+            float sinTheta;
+            const glm::vec3 d = environments::directionOfLatLong({(float(x) + 0.5f) / float(table.width), (float(y) + 0.5f) / float(table.height)}, sinTheta);
+            const glm::vec3 l = sky.skyRadiance(d);
+            table.rgb.insert(table.rgb.end(), {l.x, l.y, l.z});
+        }
+    return EnvironmentMap(std::move(table));
 }
 
 std::shared_ptr<const EnvironmentMap> loadEnvironmentMap(const scene::SceneDesc& scene) {

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -38,11 +39,14 @@ struct KindEmitters<scene::Kinds<K...>> {
 /// at most kMaxDistributionWidth x kMaxDistributionWidth / 2 (one per texel for maps up to 2048 x 1024,
 /// else blocks of texels), each weighted by the mean of the bilinear lookup's luminance over the cell
 /// (its texels and, weighted 1/8 per axis, the ones around it: never 0 where the lookup is not) and by
-/// sin(theta) at its centre (the solid angle a cell covers).
+/// sin(theta) at its centre (the solid angle a cell covers); then MIS-compensated: less the mean
+/// luminance over the sphere, clamped at 0 (light sampling only where the map is brighter than average;
+/// BSDF sampling covers the rest).
 struct EnvironmentMap {
     static constexpr int kMaxDistributionWidth = 2048;
     environments::LatLongImage image;
     Distribution2D distribution;
+    bool compensated = false;         ///< the distribution is MIS-compensated (the mean taken off)
     std::size_t nonFiniteTexels = 0;  ///< NaN or infinite values, read as 0
     std::size_t negativeTexels = 0;   ///< negative values, read as 0
     float mostNegative = 0;           ///< the lowest of them
@@ -55,6 +59,12 @@ struct EnvironmentMap {
     /// Solid-angle density of sampling unrotated map direction with map coordinates \p uv.
     float pdf(glm::vec2 uv) const;
 };
+
+/// The sky of one frame (without its sun) tabulated as a map of kSkyTableWidth x kSkyTableWidth / 2
+/// texels, the radiance at each texel's centre: the sky is sampled by its distribution (and looked up
+/// analytically).
+constexpr int kSkyTableWidth = 256;
+EnvironmentMap skyTable(const environments::Sky::State& sky);
 
 /// The map of \p scene's environment, read through io, or null when the environment is not a map.
 /// Throws keyray::Error (MissingInput) when the image cannot be read.
@@ -87,8 +97,14 @@ public:
     /// What a camera ray that leaves the scene sees: the environment, or the colour a map environment
     /// puts behind the scene instead (`background`).
     glm::vec3 background(const glm::vec3& direction) const;
-    /// Density (selection included) of sampling the environment along direction from a point with normal n.
+    /// Density (selection included) of sampling the environment along direction from a point with normal n
+    /// (a sky's sun and sky together).
     float pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const;
+    /// What a BSDF-sampled ray (density \p bsdfPdf, from a point with normal n) that leaves the scene
+    /// brings, weighted against light sampling by the power heuristic: the radiance, and in \p weight
+    /// its weight; or, for a sky, whose sun and sky are sampled apart, each part weighted against its own
+    /// density (and \p weight 1).
+    glm::vec3 environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const;
     /// True when the instance emits (an area light or an emissive object).
     bool isEmitter(unsigned instance) const { return emitterOf_[instance] >= 0; }
 
@@ -113,19 +129,35 @@ private:
         glm::vec3 emitted(const glm::vec3& direction, const EmitterHit& hit) const;
         float pdfHit(const glm::vec3& p, const EmitterHit& hit, float select) const;
     };
-    /// The environment: a map by its distribution (or uniformly over the sphere when it asks), the other
-    /// kinds by the cosine about the shading normal.
+    /// The environment: a map by its distribution (or uniformly over the sphere when it asks); a sky
+    /// (without its sun, a light of its own: SunEmitter) by a distribution tabulated for the frame; the
+    /// other kinds by the cosine about the shading normal.
     struct EnvironmentEmitter {
         scene::EnvironmentState environment;
-        const EnvironmentMap* map = nullptr;
+        const EnvironmentMap* map = nullptr;  ///< a map's texels, or the sky's table
+        /// All the environment sends along direction (a sky's sun included).
         glm::vec3 radiance(const glm::vec3& direction) const;
+        /// What this emitter samples: all of it, or a sky without its sun.
+        glm::vec3 sampledRadiance(const glm::vec3& direction) const;
         /// Solid-angle density of sample() choosing direction from a point with normal n.
         float pdf(const glm::vec3& direction, const glm::vec3& n, float select) const;
         bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
         glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
         float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
     };
-    using Emitter = detail::KindEmitters<lights::LightKinds>::With<lights::SphereEmitter, ObjectEmitter, EnvironmentEmitter>;
+    /// A sky's sun disc, sampled uniformly in its cone.
+    struct SunEmitter {
+        glm::dvec3 direction{0, 1, 0};
+        glm::vec3 radiance{0};
+        double cosRadius = 1;
+        float cone = 0;  ///< 1 - cosRadius
+        bool contains(const glm::vec3& d) const { return glm::dot(glm::dvec3(d), direction) >= cosRadius; }
+        float pdf(const glm::vec3& d, float select) const { return contains(d) ? select / (2 * kPi * cone) : 0; }
+        bool sample(const glm::vec3& p, const glm::vec3& n, glm::vec2 u, float select, LightSample& out) const;
+        glm::vec3 emitted(const glm::vec3&, const EmitterHit&) const { return glm::vec3(0); }
+        float pdfHit(const glm::vec3&, const EmitterHit&, float) const { return 0; }
+    };
+    using Emitter = detail::KindEmitters<lights::LightKinds>::With<lights::SphereEmitter, ObjectEmitter, EnvironmentEmitter, SunEmitter>;
     struct Entry {
         Emitter emitter;
         int instance = -1;
@@ -137,6 +169,8 @@ private:
     std::vector<Entry> lights_;
     std::vector<int> emitterOf_;  // per instance: index into lights_, or -1
     EnvironmentEmitter environment_;
+    std::unique_ptr<EnvironmentMap> skyTable_;  ///< a sky's radiance tabulated for this frame, for sampling
+    std::optional<SunEmitter> sun_;             ///< a sky's sun, when it shows
     bool hasEnvironment_ = false;
 };
 
