@@ -39,6 +39,7 @@ struct RenderOptions {
     bool check = false;
     /// --progress style name ("" chooses by terminal) and the --log-json file ("" for none)
     std::string progress, logJson;
+    bool noTextures = false;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

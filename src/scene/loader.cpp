@@ -83,6 +83,11 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (const Node* n = map.get("filter"))
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
     if (const Node* n = map.get("exposure")) r.exposure = number(L, *n, map.path("exposure"));
+    if (const Node* n = map.get("textures")) r.textures = boolean(L, *n, map.path("textures"));
+    if (const Node* n = map.get("texture_cache_mb")) {
+        r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));
+        if (!(r.textureCacheMb >= 1)) L.fail(*n, map.path("texture_cache_mb"), "expected a cache size of at least 1 MiB, got " + n->text);
+    }
     map.finish();
 }
 
@@ -91,7 +96,9 @@ MaterialDesc readMaterial(const Loader& L, const Node& node, const std::string& 
     MaterialDesc m;
     m.name = name;
     if (const Node* n = map.get("type")) m.kind = kindOf<materials::MaterialKinds::Desc>(L, *n, map.path("type"), "material type");
-    std::visit([&](auto& kind) { readParams(L, map, kind); }, m.kind);
+    std::visit([&](auto& kind) { readParams(L, map, kind, &m.textures); }, m.kind);
+    if (const Node* n = map.get("normal_map")) m.textures.normalMap = readNormalMap(L, *n, map.path("normal_map"));
+    readAlpha(L, map, m.textures.alpha);
     map.finish();
     return m;
 }
@@ -263,7 +270,14 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
             o.material = *found;
         }
     }
-    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh && mesh->defaultColor) *o.material.color() = ColorChannel(*mesh->defaultColor);
+    if (const auto mesh = o.shape.mesh(); !map.get("material") && mesh) {
+        if (mesh->material) {
+            o.material.kind = pbrMaterial(*mesh->material);  // the file's one material, with its textures
+            o.material.textures = mesh->material->textures;
+        } else if (mesh->defaultColor) {
+            *o.material.color() = ColorChannel(*mesh->defaultColor);
+        }
+    }
     optionalChannel(L, map, "color", [&](const Node& n, const std::string& p) {
         ColorChannel* color = o.material.color();
         if (!color) L.fail(n, p, "a " + std::string(kindName(o.material.kind)) + " material has no colour to override");
@@ -433,6 +447,17 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
             parents.emplace_back();
             scene.objects.push_back(readObject(L, item, indexPath("objects", i), i, scene, parents.back()));
             nodes.push_back(&item);
+            auto given = [&](const char* key) {
+                return std::any_of(item.entries.begin(), item.entries.end(), [&](const auto& entry) { return entry.first->text == key; });
+            };
+            if (const auto mesh = scene.objects.back().shape.mesh(); mesh && mesh->parts.size() > 1 && !given("material") && !given("color")) {
+                // A mesh file with several materials: a child object per material after the first
+                for (ObjectDesc& part : splitByMaterial(scene.objects.back(), int(scene.objects.size()) - 1)) {
+                    scene.objects.push_back(std::move(part));
+                    parents.emplace_back();
+                    nodes.push_back(&item);
+                }
+            }
             if (!scene.objects.back().gltf.empty()) {
                 // A glTF import: its nodes become children of this object
                 const std::string file = scene.objects.back().gltf;

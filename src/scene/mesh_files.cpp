@@ -238,6 +238,109 @@ unsigned root(std::vector<unsigned>& parent, unsigned i) {
 
 }  // namespace
 
+namespace {
+
+using shapes::FileMaterial;
+
+/// An .mtl material in the pbr kind's numbers (docs/scene-format.md, "Mesh files").
+FileMaterial fileMaterial(const tinyobj::material_t& m) {
+    auto number = [](tinyobj::real_t v, double lo, double hi, double otherwise) { return std::isfinite(v) ? std::clamp(double(v), lo, hi) : otherwise; };
+    auto rgb = [&](const tinyobj::real_t* c, double hi) { return glm::dvec3(number(c[0], 0, hi, 0), number(c[1], 0, hi, 0), number(c[2], 0, hi, 0)); };
+    FileMaterial f;
+    f.name = m.name;
+    f.baseColor = rgb(m.diffuse, 1);
+    // Ks: the dielectric's F0 = 0.08 mean(Ks) (Blender's "specular" = mean(Ks), F0 = 0.08 specular), as an ior
+    const glm::dvec3 ks = rgb(m.specular, 1);
+    const double sqrtF0 = std::sqrt(0.08 * (ks.x + ks.y + ks.z) / 3);
+    f.ior = (1 + sqrtF0) / (1 - sqrtF0);
+    // Ns: the Phong exponent whose lobe is as wide as GGX alpha = sqrt(2 / (Ns + 2)) (Walter et al. 2007)
+    f.roughness = std::sqrt(std::sqrt(2 / (number(m.shininess, 0, 1e6, 1) + 2)));
+    // The PBR extension's Pr and Pm, when the file uses them (tinyobjloader reads 0 when absent)
+    if (m.roughness > 0 || m.metallic > 0) {
+        f.roughness = number(m.roughness, 0, 1, 0.5);
+        f.metallic = number(m.metallic, 0, 1, 0);
+    }
+    f.emission = rgb(m.emission, 1e9);
+    f.opacity = number(m.dissolve, 0, 1, 1);
+    if (m.illum == 5) {  // a mirror, tinted by Ks
+        f.metallic = 1;
+        f.roughness = 0;
+        f.baseColor = ks == glm::dvec3(0) ? glm::dvec3(1) : ks;
+    } else if (m.illum == 7) {  // glass: refraction with Ni, tinted by Tf
+        const glm::dvec3 tf = rgb(m.transmittance, 1);
+        f.metallic = 0;
+        f.roughness = 0;
+        f.transmission = 1;
+        f.ior = number(m.ior, 1, 10, 1.5);
+        f.baseColor = tf == glm::dvec3(0) ? glm::dvec3(1) : tf;
+    }
+    return f;
+}
+
+/// A file's texture: resolved against the model's folder (the one rule), and there (MissingInput).
+TextureRef mtlTexture(const std::string& path, const tinyobj::material_t& mat, const std::string& key, const std::string& name,
+                      TextureColorSpace space) {
+    TextureRef ref;
+    ref.path = resolveModelTexture(path, name);
+    ref.colorSpace = space;
+    ref.where = path + ": material '" + mat.name + "' " + key + " " + name;
+    std::error_code ec;
+    if (!fs::is_regular_file(ref.path, ec)) throw Error(ErrorKind::MissingInput, ref.where + ": no such file");
+    return ref;
+}
+
+/// The textures of an .mtl material, in the pbr kind's parameter names: map_Kd the base colour, map_Ke
+/// the emission, map_d a cut-out, norm (or bump) the normal map.
+MaterialTextures mtlTextures(const std::string& path, const tinyobj::material_t& mat) {
+    MaterialTextures textures;
+    if (!mat.diffuse_texname.empty()) textures.params.push_back({"base_color", mtlTexture(path, mat, "map_Kd", mat.diffuse_texname, TextureColorSpace::Srgb)});
+    if (!mat.emissive_texname.empty()) textures.params.push_back({"emission", mtlTexture(path, mat, "map_Ke", mat.emissive_texname, TextureColorSpace::Srgb)});
+    // `map_d` makes a cut-out (alpha below 1/2 is not there; its grey value x `d`); `d` < 1 (or `Tr` > 0)
+    // alone a uniform coverage, by stochastic transparency
+    if (!mat.alpha_texname.empty()) {
+        textures.alpha.mode = AlphaMode::Mask;
+        textures.alpha.factor = std::clamp(double(mat.dissolve), 0.0, 1.0);
+        textures.alpha.texture = mtlTexture(path, mat, "map_d", mat.alpha_texname, TextureColorSpace::Linear);  // channel 0: grey
+    } else if (mat.dissolve < 1) {
+        textures.alpha.mode = AlphaMode::Blend;
+        textures.alpha.factor = std::clamp(double(mat.dissolve), 0.0, 1.0);
+    }
+    // `norm` is a tangent-space normal map; so is `bump` here, as Blender's exporter writes its normal
+    // maps there (a true height map read this way shades wrongly: convert it to a normal map)
+    const bool norm = !mat.normal_texname.empty();
+    if (norm || !mat.bump_texname.empty()) {
+        NormalMap map;
+        map.texture = mtlTexture(path, mat, norm ? "norm" : "bump", norm ? mat.normal_texname : mat.bump_texname, TextureColorSpace::Linear);
+        const float bm = norm ? mat.normal_texopt.bump_multiplier : mat.bump_texopt.bump_multiplier;
+        map.scale = bm > 0 ? double(bm) : 1.0;
+        textures.normalMap = map;
+    }
+    return textures;
+}
+
+/// The triangles of \p whole whose material is \p id, as a mesh of their own.
+std::shared_ptr<const MeshData> trianglesWith(const MeshData& whole, const std::vector<int>& materialOf, int id) {
+    auto part = std::make_shared<MeshData>();
+    part->twoSided = whole.twoSided;
+    std::vector<unsigned> vertexOf(whole.positions.size(), ~0u);
+    for (std::size_t t = 0; t < materialOf.size(); ++t) {
+        if (materialOf[t] != id) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const unsigned v = whole.indices[3 * t + k];
+            if (vertexOf[v] == ~0u) {
+                vertexOf[v] = unsigned(part->positions.size());
+                part->positions.push_back(whole.positions[v]);
+                if (!whole.normals.empty()) part->normals.push_back(whole.normals[v]);
+                part->attributes.appendFrom(whole.attributes, v);
+            }
+            part->indices.push_back(vertexOf[v]);
+        }
+    }
+    return part;
+}
+
+}  // namespace
+
 LoadProgress progressFromEnvironment() {
     LoadProgress progress;
     const char* value = std::getenv("KEYRAY_PROGRESS");
@@ -282,7 +385,7 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     if (!parsed) fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
     std::string().swap(text);
 
-    const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3;
+    const std::size_t vertexCount = attrib.vertices.size() / 3, normalCount = attrib.normals.size() / 3, texcoordCount = attrib.texcoords.size() / 2;
     for (std::size_t v = 0; v < vertexCount; ++v)
         if (!finite({attrib.vertices[3 * v], attrib.vertices[3 * v + 1], attrib.vertices[3 * v + 2]}))
             fail(path, "vertex " + std::to_string(v + 1) + " has a coordinate that is not a finite number");
@@ -296,16 +399,19 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     // The triangles kept (degenerate ones dropped): per corner its position and file normal (-1: none),
     // per triangle its smoothing group and its normal times twice its area
     auto mesh = std::make_shared<MeshData>();
-    std::vector<int> cornerPosition, cornerNormal;
+    std::vector<int> cornerPosition, cornerNormal, cornerTexcoord;
     std::vector<unsigned> groupOf;
     std::vector<glm::vec3> areaNormal;
     std::size_t faces = 0;
     for (const tinyobj::shape_t& shape : shapes) faces += shape.mesh.num_face_vertices.size();
     cornerPosition.reserve(3 * faces);
     cornerNormal.reserve(3 * faces);
+    if (texcoordCount > 0) cornerTexcoord.reserve(3 * faces);
     groupOf.reserve(faces);
     areaNormal.reserve(faces);
     std::vector<std::size_t> materialUse(materials.size(), 0);
+    std::vector<int> materialOf;  // per kept triangle: its .mtl material, or -1
+    materialOf.reserve(faces);
     std::size_t face = 0;
     for (const tinyobj::shape_t& shape : shapes) {
         const auto& m = shape.mesh;
@@ -322,6 +428,10 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
                                    " is out of range (the file has " + std::to_string(normalCount) + " normals)");
                 if (idx.normal_index < -1)
                     fail(path, "triangle " + std::to_string(face + 1) + ": normal index " + std::to_string(idx.normal_index) + " is out of range");
+                if (idx.texcoord_index < -1 || (idx.texcoord_index >= 0 && std::size_t(idx.texcoord_index) >= texcoordCount))
+                    fail(path, "triangle " + std::to_string(face + 1) + ": texture coordinate index " +
+                                   std::to_string(idx.texcoord_index < 0 ? idx.texcoord_index : idx.texcoord_index + 1) +
+                                   " is out of range (the file has " + std::to_string(texcoordCount) + " texture coordinates)");
                 positions[k] = idx.vertex_index;
             }
             const glm::vec3 a = position(positions[0]), b = position(positions[1]), c = position(positions[2]);
@@ -333,11 +443,13 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             for (int k = 0; k < 3; ++k) {
                 cornerPosition.push_back(positions[k]);
                 cornerNormal.push_back(m.indices[3 * f + std::size_t(k)].normal_index);
+                if (texcoordCount > 0) cornerTexcoord.push_back(m.indices[3 * f + std::size_t(k)].texcoord_index);
             }
             groupOf.push_back(f < m.smoothing_group_ids.size() ? m.smoothing_group_ids[f] : 0);
             areaNormal.push_back(n);
-            if (f < m.material_ids.size() && m.material_ids[f] >= 0 && std::size_t(m.material_ids[f]) < materials.size())
-                ++materialUse[std::size_t(m.material_ids[f])];
+            const bool hasMaterial = f < m.material_ids.size() && m.material_ids[f] >= 0 && std::size_t(m.material_ids[f]) < materials.size();
+            if (hasMaterial) ++materialUse[std::size_t(m.material_ids[f])];
+            materialOf.push_back(hasMaterial ? m.material_ids[f] : -1);
         }
     }
     const std::size_t triangles = groupOf.size();
@@ -377,13 +489,22 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         bool operator<(const Neighbour& o) const { return position != o.position ? position < o.position : outgoing < o.outgoing; }
     };
     std::vector<Neighbour> edges;
-    std::vector<unsigned> parent, vertexOfRoot;
+    std::vector<unsigned> parent;
     std::vector<glm::vec3> sum;
-    std::vector<std::pair<int, unsigned>> withNormal;  // (file normal, slot)
-    constexpr unsigned kNone = ~0u;
-    auto addVertex = [&](int p, const glm::vec3& n) {
+    std::vector<std::pair<std::pair<int, int>, unsigned>> withNormal;  // ((file normal, texture coordinate), slot)
+    struct FanVertex {
+        unsigned root;
+        int texcoord;
+        unsigned vertex;
+    };
+    std::vector<FanVertex> fanVertices;  // a smooth fan's vertex per texture coordinate (UV seams split it)
+    // Texture coordinates per corner (-1: none), flipped to glTF's convention (v down the image)
+    auto texcoordOf = [&](unsigned corner) { return cornerTexcoord.empty() ? -1 : cornerTexcoord[corner]; };
+    auto addVertex = [&](int p, const glm::vec3& n, int texcoord) {
         mesh->positions.push_back(position(p));
         mesh->normals.push_back(n);
+        if (texcoordCount > 0)
+            mesh->attributes.uv[0].push_back(texcoord < 0 ? glm::vec2(0) : glm::vec2(attrib.texcoords[2 * std::size_t(texcoord)], 1 - attrib.texcoords[2 * std::size_t(texcoord) + 1]));
         return unsigned(mesh->positions.size() - 1);
     };
     for (std::size_t v = 0; v < vertexCount; ++v) {
@@ -397,7 +518,7 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         withNormal.clear();
         for (unsigned i = 0; i < count; ++i) {
             const unsigned c = corners[i], t = c / 3, k = c % 3;
-            if (cornerNormal[c] >= 0) withNormal.push_back({cornerNormal[c], i});
+            if (cornerNormal[c] >= 0) withNormal.push_back({{cornerNormal[c], texcoordOf(c)}, i});
             const bool joinable = cornerNormal[c] < 0 && smoothFace(t);
             edges.push_back({cornerPosition[3 * t + (k + 1) % 3], true, joinable, i});
             edges.push_back({cornerPosition[3 * t + (k + 2) % 3], false, joinable, i});
@@ -418,11 +539,11 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         for (std::size_t w = 0; w < withNormal.size(); ++w) {
             const unsigned vertex = w > 0 && withNormal[w].first == withNormal[w - 1].first
                                         ? mesh->indices[corners[withNormal[w - 1].second]]
-                                        : addVertex(int(v), glm::normalize(normal(withNormal[w].first)));
+                                        : addVertex(int(v), glm::normalize(normal(withNormal[w].first.first)), withNormal[w].first.second);
             mesh->indices[corners[withNormal[w].second]] = vertex;
         }
         sum.assign(count, glm::vec3(0));
-        vertexOfRoot.assign(count, kNone);
+        fanVertices.clear();
         for (unsigned i = 0; i < count; ++i)
             if (cornerNormal[corners[i]] < 0) sum[root(parent, i)] += areaNormal[corners[i] / 3];
         for (unsigned i = 0; i < count; ++i) {
@@ -431,11 +552,16 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
             const unsigned r = root(parent, i);
             const float length = glm::length(sum[r]);
             if (!(length > 0)) {
-                mesh->indices[c] = addVertex(int(v), unitNormal[c / 3]);  // the fan's normals cancel out
+                mesh->indices[c] = addVertex(int(v), unitNormal[c / 3], texcoordOf(c));  // the fan's normals cancel out
                 continue;
             }
-            if (vertexOfRoot[r] == kNone) vertexOfRoot[r] = addVertex(int(v), sum[r] / length);
-            mesh->indices[c] = vertexOfRoot[r];
+            const auto found = std::find_if(fanVertices.begin(), fanVertices.end(), [&](const FanVertex& f) { return f.root == r && f.texcoord == texcoordOf(c); });
+            if (found != fanVertices.end()) {
+                mesh->indices[c] = found->vertex;
+                continue;
+            }
+            fanVertices.push_back({r, texcoordOf(c), addVertex(int(v), sum[r] / length, texcoordOf(c))});
+            mesh->indices[c] = fanVertices.back().vertex;
         }
     }
     // A zero-length file normal: the face's
@@ -449,8 +575,66 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
         const tinyobj::material_t& mat = materials[std::size_t(most - materialUse.begin())];
         mesh->defaultColor = glm::dvec3(mat.diffuse[0], mat.diffuse[1], mat.diffuse[2]);
     }
+    // The materials: the file's one, or a part per material
+    std::vector<int> used;
+    for (int id : materialOf)
+        if (std::find(used.begin(), used.end(), id) == used.end()) used.push_back(id);
+    auto materialOfId = [&](int id) -> std::optional<FileMaterial> {
+        if (id < 0) return std::nullopt;
+        FileMaterial material = fileMaterial(materials[std::size_t(id)]);
+        material.textures = mtlTextures(path, materials[std::size_t(id)]);
+        // map_Ke with no Ke: the texture is the emission (a factor of 0 would hide it)
+        if (!materials[std::size_t(id)].emissive_texname.empty() && material.emission == glm::dvec3(0)) material.emission = glm::dvec3(1);
+        return material;
+    };
+    if (used.size() == 1) mesh->material = materialOfId(used[0]);
+    else
+        for (int id : used) mesh->parts.push_back({materialOfId(id), trianglesWith(*mesh, materialOf, id)});
     report.finish();
     return mesh;
+}
+
+materials::Pbr pbrMaterial(const shapes::FileMaterial& material) {
+    materials::Pbr pbr;
+    pbr.baseColor = ColorChannel(material.baseColor);
+    pbr.metallic = ScalarChannel(material.metallic);
+    pbr.roughness = ScalarChannel(material.roughness);
+    pbr.emission = ColorChannel(material.emission);
+    pbr.transmission = ScalarChannel(material.transmission);
+    pbr.ior = ScalarChannel(material.ior);
+    return pbr;
+}
+
+std::vector<ObjectDesc> splitByMaterial(ObjectDesc& object, int index) {
+    const auto* shape = object.shape.as<shapes::Mesh>();
+    const std::shared_ptr<const MeshData> whole = object.shape.mesh();
+    if (!shape || !whole) return {};
+    const shapes::Mesh original = *shape;
+    std::vector<ObjectDesc> children;
+    for (std::size_t i = 0; i < whole->parts.size(); ++i) {
+        const shapes::MeshPart& part = whole->parts[i];
+        const std::string name = part.material ? part.material->name : "default";
+        shapes::Mesh piece = original;
+        piece.file = original.file + "#" + name;  // a shape of its own: equal only to the same part
+        piece.mesh = part.mesh;
+        MaterialDesc material;
+        if (part.material) {
+            material.kind = pbrMaterial(*part.material);
+            material.textures = part.material->textures;
+        }
+        if (i == 0) {
+            object.shape.kind = piece;
+            object.material = material;
+            continue;
+        }
+        ObjectDesc child;
+        child.name = object.name + "#" + name;
+        child.shape.kind = piece;
+        child.material = material;
+        child.parent = index;
+        children.push_back(std::move(child));
+    }
+    return children;
 }
 
 std::vector<BezierPatch> readBezierPatches(const std::string& path) {

@@ -20,6 +20,8 @@
 
 namespace keyray::render {
 
+class SceneTextures;
+
 /// An Embree device that records the first error its callback reports; check() throws it (as
 /// keyray::Error) after the call that caused it, never from inside the callback.
 class EmbreeDevice {
@@ -60,6 +62,14 @@ struct SurfaceHit {
     unsigned instance;
     unsigned primitive;
     bool twoSided;
+    // Texturing: the shape's UV sets (zero where it has none), the world-space derivatives of the
+    // position along set 0 (zero where it has no UVs), and the vertex colour (1 where it has none)
+    glm::vec2 uv[2];
+    glm::vec3 dpdu, dpdv;
+    glm::vec4 color;
+    /// World-space unit tangent for normal maps (xyz; zero where the shape has no UVs) and its
+    /// handedness w: bitangent = w cross(shading normal, tangent)
+    glm::vec4 tangent;
 };
 
 struct UpdateStats {
@@ -99,6 +109,11 @@ public:
     std::size_t prototypeCount() const { return prototypes_.size(); }
     /// Seconds spent building the prototypes' BVHs.
     double buildSeconds() const { return buildSeconds_; }
+    /// Where cut-out and blended surfaces get their alpha (scenes with such materials: every triangle
+    /// shape then has an Embree filter that asks it, for camera, bounce and shadow rays alike).
+    void setAlpha(const SceneTextures* textures) { alpha_ = textures; }
+    /// The UV sets of a triangle shape's point (u, v) on triangle \p primitive (zero where it has none).
+    static void surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]);
 
 private:
     int addPrototype(const scene::ShapeDesc& shape);
@@ -106,6 +121,8 @@ private:
     void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
                      glm::vec3 ng, float u, float v, SurfaceHit& hit) const;
     void setTransform(std::size_t index, const glm::dmat4& worldFromObject);
+    /// Embree's filter: rejects the hits on surfaces that alpha says are not there.
+    static void alphaFilter(const RTCFilterFunctionNArguments* args);
 
     EmbreeDevice& device_;
     std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
@@ -117,10 +134,16 @@ private:
     std::vector<glm::dmat4> lastTransforms_;
     bool committed_ = false;
     double buildSeconds_ = 0;
+    bool alphaFilters_ = false;             // some object has a cut-out or blended material
+    const SceneTextures* alpha_ = nullptr;
 };
 
 /// The world-from-object transform of an area light's instance: the unit quad (in XZ, normal +Y) or
 /// unit-radius sphere moved to the light.
 glm::dmat4 areaLightTransform(const scene::LightState& light);
+
+/// A sphere's texture coordinates at unit object-space normal \p n: longitude u once round Y from +X
+/// towards -Z, latitude v from the north pole down.
+glm::vec2 sphereUv(const glm::vec3& n);
 
 }  // namespace keyray::render

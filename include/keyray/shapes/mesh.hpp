@@ -22,6 +22,7 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
     m.twoSided = data.twoSided;
     if (data.normals.size() == data.positions.size()) {
         m.normals = data.normals;
+        m.attributes = data.attributes;
     } else {
         m.positions.clear();
         m.indices.clear();
@@ -29,10 +30,11 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
             const glm::vec3 a = data.positions[data.indices[3 * t]], b = data.positions[data.indices[3 * t + 1]],
                             c = data.positions[data.indices[3 * t + 2]];
             const glm::vec3 n = glm::normalize(glm::cross(b - a, c - a));
-            for (const glm::vec3& v : {a, b, c}) {
+            for (int k = 0; k < 3; ++k) {
                 m.indices.push_back(unsigned(m.positions.size()));
-                m.positions.push_back(v);
+                m.positions.push_back(k == 0 ? a : k == 1 ? b : c);
                 m.normals.push_back(n);
+                m.attributes.appendFrom(data.attributes, data.indices[3 * t + std::size_t(k)]);
             }
         }
     }
@@ -41,7 +43,7 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
 
 struct Mesh {
     static constexpr std::string_view kName = "mesh";
-    static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl colour as the default).";
+    static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl materials as pbr materials).";
     static constexpr MeshSource kSource = MeshSource::Obj;
     std::string file;                   ///< resolved path (or a glTF mesh's name, for imported meshes)
     Smoothing smooth;                   ///< shading where the file gives no normals
