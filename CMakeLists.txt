@@ -15,6 +15,8 @@ option(KEYRAY_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # -DKEYRAY_SANITIZE=address,undefined (or thread): on every target below
 include(cmake/Sanitizers.cmake)
+# -DKEYRAY_FUZZ=ON (Clang): the libFuzzer targets of fuzz/, every library instrumented
+include(cmake/Fuzzing.cmake)
 # KEYRAY_DCHECK (include/keyray/core/check.hpp): on in Debug and sanitizer builds, compiled out otherwise
 if(KEYRAY_SANITIZERS)
   add_compile_definitions(KEYRAY_DEBUG_CHECKS)
@@ -48,6 +50,7 @@ target_link_libraries(keyray_anim PUBLIC glm::glm)
 add_library(keyray_core STATIC
   src/core/text.cpp
   src/core/signals.cpp
+  src/core/paths.cpp
 )
 target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
@@ -63,6 +66,7 @@ add_library(keyray_scene STATIC
   src/scene/mesh_files.cpp
   src/scene/camera_rigs.cpp
   src/scene/camera_clearance.cpp
+  src/scene/degenerate.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
   src/scene/reference.cpp
@@ -122,9 +126,9 @@ if(KEYRAY_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   include(GoogleTest)
   # KEYRAY_DCHECK, both on and off, whatever the build type
-  add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp)
+  add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp tests/core/test_paths.cpp)
   target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/include)
-  target_link_libraries(test_core PRIVATE GTest::gtest_main)
+  target_link_libraries(test_core PRIVATE keyray_core GTest::gtest_main)
   gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
 
   add_executable(test_anim
@@ -159,7 +163,7 @@ if(KEYRAY_BUILD_TESTS)
   endif()
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
-    tests/render/test_outputs.cpp)
+    tests/render/test_outputs.cpp tests/render/test_numeric.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
@@ -169,6 +173,11 @@ if(KEYRAY_BUILD_TESTS)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
+
+  # The corpus of bad inputs (tests/bad/): each case's exact message and exit code, within a time limit
+  add_test(NAME bad.corpus
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bad/run.sh $<TARGET_FILE:keyray> ${PROJECT_SOURCE_DIR}/tests/bad ${PROJECT_BINARY_DIR}/bad)
+  set_tests_properties(bad.corpus PROPERTIES TIMEOUT 600)
 
   # Blender Cycles light units against keyray's (docs/rendering.md, "Light units for Blender users"):
   # a lit plane rendered by both; skipped (77) without blender on PATH
@@ -192,6 +201,10 @@ if(KEYRAY_BUILD_TESTS)
   target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+endif()
+
+if(KEYRAY_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(KEYRAY_BUILD_BENCHMARKS)

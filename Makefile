@@ -3,6 +3,7 @@
 #   make test            installs what is missing, builds, runs the whole test suite
 #   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
 #   make lint            clang-tidy (the checks in .clang-tidy) over src/, with build/'s compile commands
+#   make test-fuzz       the libFuzzer targets built with Clang in build-fuzz/, each run FUZZ_SECONDS (45)
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -12,7 +13,13 @@ SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
-.PHONY: all deps build binary demo test test-sanitize lint bench clean
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 45
+# -O1 -g as the sanitizer build; only the libraries the targets need, no tests or man page
+FUZZ_FLAGS ?= -DKEYRAY_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_TESTS=OFF -DKEYRAY_BUILD_BENCHMARKS=OFF -DKEYRAY_BUILD_MAN_PAGE=OFF
+
+.PHONY: all deps build binary demo test test-sanitize test-fuzz lint bench clean
 
 all: build
 
@@ -43,6 +50,16 @@ test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
 
+$(FUZZ_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(FUZZ_BUILD) $(FUZZ_FLAGS)
+
+# Each target FUZZ_SECONDS on one core, one after the other; a finding fails (docs/testing.md, "Fuzzing")
+test-fuzz: deps
+	@scripts/install-deps.sh fuzz
+	$(MAKE) $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
+	scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 # compile_commands.json is written when build/ is configured: nothing needs compiling first
 lint: $(BUILD)/CMakeCache.txt
 	@scripts/install-deps.sh lint
@@ -53,4 +70,4 @@ bench: build
 	scripts/bench-renderer.sh
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

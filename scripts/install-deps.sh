@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages keyray needs to build, test and render, when any is missing.
 # Does nothing (and needs no network or root) when everything is present.
-# Usage: scripts/install-deps.sh [lint]     (lint: also clang-tidy, for make lint)
+# Usage: scripts/install-deps.sh [lint|fuzz]     (lint: also clang-tidy, for make lint; fuzz: Clang and
+#                                                 its libFuzzer and sanitizer runtimes, for make test-fuzz)
 set -euo pipefail
 
 packages=(
@@ -15,6 +16,7 @@ packages=(
 )
 # The sanitizer build needs nothing more: GCC's libasan and libubsan come with g++
 if [ "${1:-}" = lint ]; then packages+=(clang-tidy); fi
+if [ "${1:-}" = fuzz ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -3,9 +3,12 @@
 #include "commands.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
+#include <keyray/core/text.hpp>
 #include <keyray/core/version.hpp>
 
 #include <exception>
+#include <filesystem>
 #include <ostream>
 #include <vector>
 
@@ -20,9 +23,22 @@ int exitCode(ErrorKind kind) {
         case ErrorKind::CannotCreate: return kExitCannotCreate;
         case ErrorKind::Io: return kExitIoError;
         case ErrorKind::Unavailable: return kExitUnavailable;
+        case ErrorKind::NotPermitted: return kExitNoPermission;
         case ErrorKind::Internal: return kExitSoftware;
     }
     return kExitSoftware;
+}
+
+/// --confine: every read and write inside the folder from now on (none without it: run() may be called
+/// again in one process), except the folder of the command's own -o, which the user chose
+void confineTo(const std::string& folder, const CLI::App& command) {
+    setConfinement(folder);
+    if (folder.empty()) return;
+    const CLI::Option* output = command.get_option_no_throw("--output");
+    if (output && output->count() > 0) {
+        const std::filesystem::path parent = std::filesystem::path(output->as<std::string>()).parent_path();
+        allowWrites(parent.empty() ? "." : parent.string());
+    }
 }
 
 }  // namespace
@@ -32,6 +48,12 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     app.name("keyray");
     app.set_version_flag("--version", std::string("keyray ") + KEYRAY_VERSION);
     app.require_subcommand(1);
+    std::string confine;
+    app.add_option("--confine", confine,
+                   "Keep every file read and written inside DIR (checked on the resolved path); for scenes from others "
+                   "(docs/SECURITY.md). The command line's own -o may point elsewhere")
+        ->option_text("DIR")
+        ->envname("KEYRAY_CONFINE");
 
     const std::vector<Command> commands{
         addRender(app),
@@ -78,12 +100,14 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     for (const Command& command : commands) {
         if (!command.app->parsed()) continue;
         try {
+            confineTo(confine, *command.app);
             return command.action(out, err);
         } catch (const Error& e) {
-            err << e.what() << '\n';
+            // Escaped: names and values from a file never reach the terminal as raw bytes or escape sequences
+            err << escapeControl(e.what(), true) << '\n';
             return exitCode(e.kind());
         } catch (const std::exception& e) {
-            err << "keyray: internal error: " << e.what() << '\n';
+            err << "keyray: internal error: " << escapeControl(e.what(), true) << '\n';
             return kExitSoftware;
         }
     }

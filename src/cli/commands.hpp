@@ -28,6 +28,7 @@ struct RenderOptions {
     int spp = 0, threads = 0;
     double scale = 1;
     std::int64_t seed = -1;
+    double maxMemoryGiB = 0;  ///< --max-memory: the most a frame's film may take; 0: the machine's memory
     /// overwrite: render every frame; skipExisting: a regular file at a frame's path is enough to skip
     /// it; neither: skip a frame only when its file's provenance is the frame that would be rendered now
     bool overwrite = false, skipExisting = false, quiet = false, stats = false, aovs = false, fixedNoise = false;

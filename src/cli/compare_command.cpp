@@ -4,6 +4,7 @@
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/io/compare.hpp>
 #include <keyray/io/image_file.hpp>
@@ -174,6 +175,7 @@ Command addCompare(CLI::App& app) {
                     }
                     auto read = [&](const std::string& path, std::optional<OIIO::ImageBuf>& image) {
                         if (path.empty()) return;
+                        checkRead(path);  // --confine
                         OIIO::ImageBuf buffer(path);
                         if (!buffer.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
                             r.verdict = io::Verdict::Fail;

@@ -11,6 +11,7 @@
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
 #include <keyray/render/renderer.hpp>
+#include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
 
 #include <tbb/global_control.h>
@@ -121,6 +122,25 @@ Resolution parseResolution(const std::string& text) {
     return r;
 }
 
+namespace {
+
+/// A frame's film is allocated whole: one that cannot fit is refused before anything is allocated (a
+/// 32768x32768 frame ended in "internal error: std::bad_alloc")
+void checkFrameMemory(int width, int height, bool aovs, double maxMemoryGiB) {
+    constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+    const double machine = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    const double allowed = maxMemoryGiB > 0 ? maxMemoryGiB * kGiB : machine;
+    const double needed = double(render::Film::bytesNeeded(width, height, aovs));
+    if (needed <= allowed) return;
+    std::ostringstream message;
+    message << std::fixed << std::setprecision(1) << "a " << width << "x" << height << " frame needs about " << needed / kGiB
+            << " GiB of memory (its film and images), more than the " << allowed / kGiB << " GiB allowed ("
+            << (maxMemoryGiB > 0 ? "--max-memory" : "the machine's memory; --max-memory allows more") << ")";
+    throw Error(ErrorKind::Data, message.str());
+}
+
+}  // namespace
+
 Command addRender(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* c = app.add_subcommand("render", "Render a scene's frames to a PNG or EXR sequence");
@@ -139,6 +159,8 @@ Command addRender(CLI::App& app) {
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
+    c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
+        ->check(CLI::PositiveNumber);
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
     return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
@@ -162,6 +184,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.width = std::max(1, int(std::lround(baseW * options.scale)));
     settings.height = std::max(1, int(std::lround(baseH * options.scale)));
 
+    checkFrameMemory(settings.width, settings.height, options.aovs, options.maxMemoryGiB);
+
     const std::string pattern = io::normalisePattern(options.output.empty() ? r.output : options.output);
     const std::string ext = lowerExtension(pattern);
     if (ext != ".png" && ext != ".exr")
@@ -183,6 +207,10 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
 
     // Signals stop the render between tiles and frames, never in the middle of a file
     const StopOnSignals stopGuard;
+
+    // Valid but degenerate (a camera at its look-at point, a fov past 180, an object too large to trace)
+    if (!options.quiet)
+        for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
 
     // Temporaries of runs that were killed (SIGKILL, a power loss) are removed first
     const std::vector<std::string> stale = io::removeStaleTemporaries(pattern);

@@ -7,6 +7,7 @@
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_clearance.hpp>
 #include <keyray/scene/channels.hpp>
+#include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
 #include <keyray/io/plot.hpp>
 
@@ -116,6 +117,7 @@ Command addValidate(CLI::App& app) {
                     for (const auto& c : channels) out << "  " << c.name << (c.animated && !c.keyTimes.empty() ? "  (animated)" : "") << "\n";
                 // Valid, but a frame would show the inside of an object or one surface filling the view
                 for (const auto& problem : scene::checkCameraClearance(scene)) err << "keyray: warning: " << problem.message() << "\n";
+                for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
                 return int(kExitOk);
             }};
 }

@@ -10,6 +10,7 @@
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/turntable.hpp>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -39,10 +40,17 @@ bool isScene(const std::string& path) {
     return ext == ".yaml" || ext == ".yml";
 }
 
-void report(const io::VideoResult& result, const std::string& output, double fps, bool quiet, std::ostream& err) {
+/// The summary line, or the stop message after a signal; returns the exit code (128 + the signal then)
+int report(const io::VideoResult& result, const std::string& output, double fps, bool quiet, std::ostream& err) {
+    if (result.stoppedBySignal) {
+        err << "keyray: stopped by " << (result.stoppedBySignal == SIGINT ? "SIGINT" : "SIGTERM") << " while encoding " << output
+            << "; ffmpeg stopped, no video written\n";
+        return 128 + result.stoppedBySignal;
+    }
     if (!quiet)
         err << "wrote " << output << ": " << io::countOf(result.frames, "frame") << " from frame " << result.firstFrame << " at " << fps
             << " fps (" << double(result.frames) / fps << " s)\n";
+    return int(kExitOk);
 }
 
 io::VideoOptions videoOptions(double fps, int crf) {
@@ -65,8 +73,7 @@ Command addVideo(CLI::App& app) {
     return {command, [o](std::ostream& out, std::ostream& err) {
                 double fps = o->fps > 0 ? o->fps : 24;
                 if (!isScene(o->input)) {
-                    report(io::encodeVideo(o->input, o->output, videoOptions(fps, o->crf)), o->output, fps, o->quiet, err);
-                    return int(kExitOk);
+                    return report(io::encodeVideo(o->input, o->output, videoOptions(fps, o->crf)), o->output, fps, o->quiet, err);
                 }
                 // A scene: check that the video can be made before rendering anything, render what is
                 // missing, then encode exactly the scene's frames (not others that match its pattern)
@@ -79,8 +86,7 @@ Command addVideo(CLI::App& app) {
                 if (o->fps <= 0) fps = scene.render.fps;
                 const io::VideoResult result = io::encodeVideo(scene.render.output, scene.render.firstFrame, scene.render.lastFrame,
                                                                o->output, videoOptions(fps, o->crf));
-                report(result, o->output, fps, o->quiet, err);
-                return int(kExitOk);
+                return report(result, o->output, fps, o->quiet, err);
             }};
 }
 
@@ -136,8 +142,7 @@ Command addTurntable(CLI::App& app) {
                 if (code != kExitOk) return code;
                 const io::VideoResult result = io::encodeVideo(t.output, scene.render.firstFrame, scene.render.lastFrame, o->output,
                                                                videoOptions(o->fps, 18));
-                report(result, o->output, o->fps, o->quiet, err);
-                return int(kExitOk);
+                return report(result, o->output, o->fps, o->quiet, err);
             }};
 }
 

@@ -42,6 +42,33 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
+std::string escapeControl(std::string_view text, bool keepLines) {
+    static const char* const kHex = "0123456789abcdef";
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+        const auto byte = static_cast<unsigned char>(c);
+        if ((byte >= 0x20 && byte < 0x7f) || (keepLines && (c == '\n' || c == '\t'))) {
+            out += c;
+        } else {
+            out += "\\x";
+            out += kHex[byte >> 4];
+            out += kHex[byte & 15];
+        }
+    }
+    return out;
+}
+
+std::string excerpt(std::string_view text, std::size_t maxLength) {
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);  // a CRLF line end
+    for (const char c : text) {
+        const auto byte = static_cast<unsigned char>(c);
+        if (byte < 0x20 && c != '\t') return "binary data";
+    }
+    const bool cut = text.size() > maxLength;
+    return "'" + escapeControl(text.substr(0, maxLength)) + (cut ? "...'" : "'");
+}
+
 std::string formatNumber(double value) {
     char buffer[64];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);

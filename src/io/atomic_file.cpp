@@ -1,6 +1,7 @@
 #include <keyray/io/atomic_file.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 
 #include <cerrno>
 #include <cstdio>
@@ -80,6 +81,7 @@ std::string temporaryPath(const std::string& path) {
 void setBeforeRenameHookForTesting(std::function<void(const std::string&)> hook) { beforeRenameHook() = std::move(hook); }
 
 void writeFileAtomically(const std::string& path, const void* data, std::size_t size) {
+    checkWrite(path);  // under --confine, inside the folder (the check resolves the folder's symlinks)
     // Create the temporary file exclusively: O_EXCL never opens an existing file, O_NOFOLLOW never
     // follows a symbolic link planted under the (random) name
     int fd = -1;

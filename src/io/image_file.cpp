@@ -1,6 +1,7 @@
 #include <keyray/io/image_file.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 #include <keyray/io/atomic_file.hpp>
 
 #include <OpenImageIO/filesystem.h>
@@ -16,6 +17,7 @@ namespace keyray::io {
 namespace fs = std::filesystem;
 
 void createParentFolder(const std::string& path) {
+    checkWrite(path);
     const fs::path folder = fs::path(path).parent_path();
     if (folder.empty()) return;
     std::error_code ec;
@@ -64,6 +66,7 @@ bool pngLacksItsEnd(const std::string& path, std::size_t size) {
 }  // namespace
 
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode) {
+    checkRead(path);
     ExistingImage result;
     struct stat info {};
     if (::lstat(path.c_str(), &info) != 0) return result;  // Missing

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -21,9 +23,17 @@ std::vector<int> parseFrameSelection(const std::string& text) {
         std::smatch m;
         if (!std::regex_match(part, m, item))
             throw Error(ErrorKind::Usage, "--frames: expected N, A-B or A-B:STEP separated by commas, got '" + part + "'");
-        const long first = std::stol(m[1]);
-        const long last = m[2].matched ? std::stol(m[2]) : first;
-        const long step = m[3].matched ? std::stol(m[3]) : 1;
+        // Read at full range and checked before anything is computed with them (std::stol threw out_of_range)
+        auto number = [&](const std::string& digits) {
+            long long value = 0;
+            const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+            if (error != std::errc() || end != digits.data() + digits.size() || value < -1'000'000'000 || value > 1'000'000'000)
+                throw Error(ErrorKind::Usage, "--frames: the number " + digits + " in '" + part + "' is out of range (-1000000000 to 1000000000)");
+            return long(value);
+        };
+        const long first = number(m[1]);
+        const long last = m[2].matched ? number(m[2]) : first;
+        const long step = m[3].matched ? number(m[3]) : 1;
         if (last < first) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' ends before it starts");
         if (step < 1) throw Error(ErrorKind::Usage, "--frames: the step in '" + part + "' must be at least 1");
         if (last - first > 10'000'000) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' is too long");
@@ -94,7 +104,14 @@ std::map<int, std::string> listSequence(const std::string& spec) {
         if (filename[0] == '.') continue;  // keyray's temporary files
         std::smatch m;
         const std::string subject = folderGiven ? entry.path().stem().string() : filename;
-        if (std::regex_match(subject, m, name)) frames[std::stoi(m[1])] = entry.path().string();
+        if (!std::regex_match(subject, m, name)) continue;
+        // A number past the int range is refused by name (std::stoi threw out_of_range: "internal error: stoi")
+        long long number = 0;
+        const std::string digits = m[1];
+        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), number);
+        if (error != std::errc() || end != digits.data() + digits.size() || number < INT_MIN || number > INT_MAX)
+            throw Error(ErrorKind::Data, entry.path().string() + ": the frame number " + digits + " is out of range (at most " + std::to_string(INT_MAX) + ")");
+        frames[int(number)] = entry.path().string();
     }
     return frames;
 }

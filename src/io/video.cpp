@@ -1,6 +1,7 @@
 #include <keyray/io/video.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
@@ -8,11 +9,16 @@
 #include <OpenImageIO/imageio.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <optional>
+#include <thread>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -184,6 +190,25 @@ std::string findProgram(const std::string& program) {
     return "";
 }
 
+/// Waits for the child \p pid. While a StopOnSignals guard lives and a SIGINT or SIGTERM has come, the
+/// child gets SIGTERM (then SIGKILL after 5 s): it must not go on writing after keyray has stopped.
+void waitFor(pid_t pid, int& status) {
+    using namespace std::chrono_literals;
+    const auto poll = 20ms;
+    std::optional<std::chrono::steady_clock::time_point> stopped;
+    for (;;) {
+        const pid_t done = waitpid(pid, &status, WNOHANG);
+        if (done == pid || (done < 0 && errno != EINTR)) return;
+        if (stopSignal() && !stopped) {
+            ::kill(pid, SIGTERM);
+            stopped = std::chrono::steady_clock::now();
+        } else if (stopped && std::chrono::steady_clock::now() - *stopped > 5s) {
+            ::kill(pid, SIGKILL);
+        }
+        std::this_thread::sleep_for(poll);
+    }
+}
+
 int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(program.c_str()));
@@ -200,7 +225,7 @@ int runProgram(const std::string& program, const std::vector<std::string>& argum
     const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     int status = 0;
-    if (spawned == 0) waitpid(pid, &status, 0);
+    if (spawned == 0) waitFor(pid, status);
     output = readWholeFile(outName);
     errors = readWholeFile(errName);
     if (spawned != 0) return 127;
@@ -278,8 +303,21 @@ VideoResult encodeFrames(const std::string& label, int first, int last, const st
     std::vector<std::string> args = ffmpegArguments(naming.ffmpegPattern(), first, count, temporary, options);
     args.insert(args.begin() + 4, {"-progress", report});
     std::string errors;
-    const int status = runProgram(ffmpeg, args, errors);
+    int status = 0;
+    int signal = 0;
+    {
+        // A SIGINT or SIGTERM stops ffmpeg too; its unfinished video and our folder are removed below
+        const StopOnSignals stopGuard;
+        status = runProgram(ffmpeg, args, errors);
+        signal = stopSignal();
+    }
     std::error_code ec;
+    if (signal) {
+        fs::remove(temporary, ec);
+        VideoResult stopped{first, 0};
+        stopped.stoppedBySignal = signal;
+        return stopped;
+    }
     if (status != 0) {
         fs::remove(temporary, ec);
         throw Error(ErrorKind::Io, output + ": ffmpeg failed (exit " + std::to_string(status) + "): " + errors.substr(0, errors.find('\n')));

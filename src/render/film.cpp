@@ -7,12 +7,16 @@
 
 namespace keyray::render {
 
+namespace {
+constexpr float kHalfMax = 65504.0f;
+}  // namespace
+
 OIIO::ImageBuf Film::linearImage() const {
     OIIO::ImageBuf image(OIIO::ImageSpec(width_, height_, 3, OIIO::TypeDesc::FLOAT));
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
             const Pixel& p = at(x, y);
-            const glm::vec3 mean = p.samples > 0 ? p.radiance / p.samples : glm::vec3(0);
+            const glm::vec3 mean = p.meanRadiance();
             const float values[3] = {mean.x, mean.y, mean.z};
             image.setpixel(x, y, values);
         }
@@ -49,14 +53,16 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
     for (int y = 0; y < height_; ++y)
         for (int x = 0; x < width_; ++x) {
             const Pixel& p = at(x, y);
-            const float n = p.samples > 0 ? p.samples : 1;
-            const glm::vec3 mean = p.radiance / n;
-            values[0] = mean.x;
-            values[1] = mean.y;
-            values[2] = mean.z;
-            values[3] = p.coverage / n;
+            const float n = p.samples > 0 ? float(p.samples) : 1;
+            const glm::vec3 mean = p.meanRadiance();
+            // A half float holds at most 65504: brighter values are stored as that, never as infinity
+            // (which made `keyray compare f.exr f.exr` fail)
+            values[0] = std::min(mean.x, kHalfMax);
+            values[1] = std::min(mean.y, kHalfMax);
+            values[2] = std::min(mean.z, kHalfMax);
+            values[3] = float(p.coverage) / n;
             if (aovs) {
-                const float c = p.coverage > 0 ? p.coverage : 1;
+                const float c = p.coverage > 0 ? float(p.coverage) : 1;
                 values[4] = p.coverage > 0 ? p.depth / c : kMissDepth;
                 const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
                 for (int i = 0; i < 3; ++i) {

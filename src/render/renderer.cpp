@@ -1,6 +1,9 @@
 #include <keyray/render/renderer.hpp>
 
+#include <keyray/core/error.hpp>
+#include <keyray/core/text.hpp>
 #include <keyray/render/camera.hpp>
+#include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/snapshot.hpp>
 
 #include <tbb/blocked_range.h>
@@ -9,6 +12,7 @@
 #include <pmmintrin.h>
 #include <xmmintrin.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -47,6 +51,13 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     auto start = std::chrono::steady_clock::now();
     const scene::FrameSnapshot frame = scene::evaluate(scene_, frameNumber);
     stats.evaluateSeconds = secondsSince(start);
+    // Embree asserts on a ray that starts beyond 1.8e18 (a coordinate of 1.9e18 aborted with SIGABRT):
+    // such a camera, reached by a key or by linear extrapolation, is an error of the frame instead
+    const glm::dvec3 eye = frame.camera.position;
+    if (!(std::max({std::fabs(eye.x), std::fabs(eye.y), std::fabs(eye.z)}) < scene::kFarthestCoordinate))
+        throw Error(ErrorKind::Data, "frame " + formatNumber(frameNumber) + ": the camera is at (" + formatNumber(eye.x) + ", " + formatNumber(eye.y) +
+                                         ", " + formatNumber(eye.z) + "), farther from the origin than a ray can start (" +
+                                         formatNumber(scene::kFarthestCoordinate) + ")");
     stats.update = renderScene_->update(frame);
 
     start = std::chrono::steady_clock::now();
@@ -119,8 +130,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                                 continue;
                             }
                             Pixel& pixel = film.at(bx + (k & 3), by + (k >> 2));
-                            pixel.radiance += l;
-                            pixel.samples += 1;
+                            pixel.addRadiance(l);
                             if (first.hit) {
                                 pixel.coverage += 1;
                                 pixel.depth += first.distance * glm::dot(directions[k], camera.forward());

@@ -110,7 +110,13 @@ std::vector<CameraClearanceProblem> checkCameraClearance(const SceneDesc& scene,
     std::vector<std::optional<ShapeVolume>> volumes(count);
     for (std::size_t i = 0; i < count; ++i) volumes[i] = volumeOf(scene.objects[i].shape);
     std::vector<std::vector<std::pair<int, int>>> inside(count), near(count);
-    for (int frame = scene.render.firstFrame; frame <= scene.render.lastFrame; ++frame) {
+    // Every frame, within a budget of 20 million object evaluations (about a second); a longer range is
+    // checked at evenly spaced frames (frames: [1, 100000000] took 36 s per object)
+    const long span = long(scene.render.lastFrame) - long(scene.render.firstFrame) + 1;
+    const long budget = std::max(100L, long(2e7 / double(std::max<std::size_t>(count, 1))));
+    const long step = span <= budget ? 1 : (span + budget - 1) / budget;
+    for (long f = scene.render.firstFrame; f <= scene.render.lastFrame; f += step) {
+        const int frame = int(f);
         const FrameSnapshot snapshot = evaluate(scene, frame);
         const glm::dvec3 eye = snapshot.camera.position;
         for (std::size_t i = 0; i < count; ++i) {

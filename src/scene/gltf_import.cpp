@@ -1,6 +1,7 @@
 #include <keyray/scene/gltf_import.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 
 #include <tiny_gltf.h>
 
@@ -13,6 +14,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <map>
 
 namespace keyray::scene {
@@ -129,17 +133,78 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
     }
 }
 
+/// The files a glTF file refers to (buffers, images), each resolved by resolveModelReference: inside the
+/// model's folder tree, or the first refusal is kept (tinygltf's callbacks cannot throw through it)
+struct ContainedFiles {
+    std::string model;
+    std::optional<Error> error;
+};
+
+/// tinygltf joins the model's folder and the URI: the URI again, for messages
+std::string referenceOf(const ContainedFiles& files, const std::string& joined) {
+    const std::string folder = fs::path(files.model).parent_path().string();
+    return !folder.empty() && joined.rfind(folder + "/", 0) == 0 ? joined.substr(folder.size() + 1) : joined;
+}
+
+tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
+    tinygltf::FsCallbacks callbacks{};
+    callbacks.user_data = &files;
+    callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
+    callbacks.FileExists = [](const std::string& path, void* data) {
+        auto& files = *static_cast<ContainedFiles*>(data);
+        if (files.error) return false;
+        try {
+            resolveModelReference(files.model, referenceOf(files, path), "file");
+            return true;
+        } catch (const Error& e) {
+            files.error = e;
+            return false;
+        }
+    };
+    callbacks.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& path, void* data) {
+        auto& files = *static_cast<ContainedFiles*>(data);
+        try {
+            const bool model = path == files.model;
+            const std::string file = model ? path : resolveModelReference(files.model, referenceOf(files, path), "file");
+            std::ifstream in(file, std::ios::binary);
+            out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+            if (in.bad()) throw Error(ErrorKind::Io, file + ": read error");
+            return true;
+        } catch (const Error& e) {
+            if (!files.error) files.error = e;
+            if (err) *err = e.what();
+            return false;
+        }
+    };
+    callbacks.WriteWholeFile = [](std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+        if (err) *err = "keyray writes no glTF files";
+        return false;
+    };
+    return callbacks;
+}
+
 }  // namespace
 
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
+    requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
+    ContainedFiles files{path, std::nullopt};
+    reader.SetFsCallbacks(containedFileSystem(files));
     std::string err, warn;
     const bool binary = fs::path(path).extension() == ".glb";
-    if (!(binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path)))
-        fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
+    // tinygltf reads an empty .glb with vector::at (std::out_of_range, found by fuzz_gltf): refused first,
+    // and whatever else it throws is an answer about the file
+    std::error_code ec;
+    if (fs::file_size(path, ec) == 0 && !ec) fail(path, "is empty (0 bytes)");
+    bool loaded = false;
+    try {
+        loaded = binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path);
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot be read as glTF: ") + e.what());
+    }
+    if (files.error) throw *files.error;  // a buffer or image outside the model's folder, missing or unreadable
+    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
 
     std::vector<ObjectDesc> objects;
     std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects

@@ -5,6 +5,7 @@
 #include "yaml_reader.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/gltf_import.hpp>
@@ -16,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
+#include <unordered_map>
 
 namespace keyray::scene {
 
@@ -23,6 +26,12 @@ namespace fs = std::filesystem;
 
 namespace loading {
 namespace {
+
+// The scene's whole numbers, read at full range and checked before they become ints (docs/SECURITY.md, "Limits")
+constexpr long kFirstFrameNumber = -1'000'000, kLastFrameNumber = 100'000'000;
+constexpr long kMaxSpp = 1'000'000'000;
+constexpr long kMaxBounces = 10'000;
+constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t(64) << 20;
 
 // --- Sections ---
 
@@ -58,11 +67,11 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         const std::string form = "expected [first, last], e.g. [1, 48], or one frame, got ";
         if (n->kind == Kind::Scalar) {
             if (!isNumber(*n)) L.fail(*n, path, form + describe(*n));
-            r.firstFrame = r.lastFrame = int(integer(L, *n, path, -1'000'000));
+            r.firstFrame = r.lastFrame = int(integerIn(L, *n, path, kFirstFrameNumber, kLastFrameNumber));
         } else {
             if (n->kind != Kind::Sequence || n->items.size() != 2) L.fail(*n, path, form + describe(*n));
-            r.firstFrame = int(integer(L, *n->items[0], indexPath(path, 0), -1'000'000));
-            r.lastFrame = int(integer(L, *n->items[1], indexPath(path, 1), -1'000'000));
+            r.firstFrame = int(integerIn(L, *n->items[0], indexPath(path, 0), kFirstFrameNumber, kLastFrameNumber));
+            r.lastFrame = int(integerIn(L, *n->items[1], indexPath(path, 1), kFirstFrameNumber, kLastFrameNumber));
             if (r.lastFrame < r.firstFrame)
                 L.fail(*n->items[1], indexPath(path, 1), "the last frame " + std::to_string(r.lastFrame) + " is before the first " + std::to_string(r.firstFrame));
         }
@@ -71,14 +80,19 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         r.fps = number(L, *n, map.path("fps"));
         if (r.fps <= 0) L.fail(*n, map.path("fps"), "expected a positive number, got " + n->text);
     }
-    if (const Node* n = map.get("spp")) r.spp = int(integer(L, *n, map.path("spp"), 1));
-    if (const Node* n = map.get("max_bounces")) r.maxBounces = int(integer(L, *n, map.path("max_bounces"), 0));
+    if (const Node* n = map.get("spp")) r.spp = int(integerIn(L, *n, map.path("spp"), 1, kMaxSpp));
+    if (const Node* n = map.get("max_bounces")) r.maxBounces = int(integerIn(L, *n, map.path("max_bounces"), 0, kMaxBounces));
     if (const Node* n = map.get("seed")) r.seed = std::uint64_t(integer(L, *n, map.path("seed"), 0));
     if (const Node* n = map.get("loop")) r.loop = boolean(L, *n, map.path("loop"));
     if (const Node* n = map.get("output")) {
         const std::string output = text(L, *n, map.path("output"));
         if (output.empty()) L.fail(*n, map.path("output"), "expected a file path, got an empty string");
         r.output = L.resolve(output);
+        // Under --confine a scene writes only inside the folder (the command line's -o may go elsewhere)
+        if (!confinement().empty() && !isInsideFolder(fs::path(r.output).parent_path().string(), confinement()))
+            throw Error(ErrorKind::NotPermitted, L.name() + ":" + std::to_string(n->line) + ":" + std::to_string(n->column) + ": " +
+                                                     map.path("output") + ": " + escapeControl(output) + " leaves the confinement folder " +
+                                                     confinement() + " (--confine)");
     }
     if (const Node* n = map.get("filter"))
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
@@ -295,7 +309,9 @@ void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
     optionalChannel(L, map, "up", [&](const Node& n, const std::string& p) { c.up = vec3Channel(L, n, p); });
     optionalChannel(L, map, "fov", [&](const Node& n, const std::string& p) {
         c.fov = scalarChannel(L, n, p);
-        checkRange(L, n, p, c.fov, 0.01, 179, "a vertical field of view in degrees in (0, 180)");
+        // The open interval the docs promise: 179.9 was refused (the keys only; validate warns when the
+        // curve between them leaves it)
+        checkRange(L, n, p, c.fov, std::nextafter(0.0, 1.0), std::nextafter(180.0, 0.0), "a vertical field of view in degrees in (0, 180)");
     });
     if (orbit) {
         c.rig = CameraRig::Orbit;
@@ -336,12 +352,23 @@ void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
     map.finish();
 }
 
+/// The index of the first earlier item with the same name, for each item that repeats one: linear (a hash
+/// map), where comparing each name with all before it took 432 s for two arrays of 100,000 objects
+template <typename List, typename Report>
+void findRepeatedNames(const List& list, const Report& report) {
+    std::unordered_map<std::string_view, std::size_t> first;
+    first.reserve(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const auto [earlier, added] = first.emplace(list[i].name, i);
+        if (!added) report(i, earlier->second);
+    }
+}
+
 template <typename List>
 void checkUniqueNames(const Loader& L, const Node& listNode, const std::string& path, const List& list) {
-    for (std::size_t i = 0; i < list.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j)
-            if (list[i].name == list[j].name)
-                L.fail(*listNode.items[i], indexPath(path, i), "duplicate name '" + list[i].name + "' (also " + indexPath(path, j) + ")");
+    findRepeatedNames(list, [&](std::size_t i, std::size_t j) {
+        L.fail(*listNode.items[i], indexPath(path, i), "duplicate name '" + list[i].name + "' (also " + indexPath(path, j) + ")");
+    });
 }
 
 }  // namespace
@@ -415,24 +442,41 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 }
             }
         }
-        for (std::size_t i = 0; i < scene.objects.size(); ++i)
-            for (std::size_t j = 0; j < i; ++j)
-                if (scene.objects[i].name == scene.objects[j].name)
-                    L.fail(*nodes[i], "objects", "duplicate object name '" + scene.objects[i].name + "'");
-        for (std::size_t i = 0; i < parents.size(); ++i)
-            if (parents[i]) scene.objects[i].parent = resolveObject(L, scene, *parents[i]);
-        // Cycles in the hierarchy
+        findRepeatedNames(scene.objects, [&](std::size_t i, std::size_t) {
+            L.fail(*nodes[i], "objects", "duplicate object name '" + scene.objects[i].name + "'");
+        });
+        std::unordered_map<std::string_view, int> objectIndex;  // names are unique now
+        objectIndex.reserve(scene.objects.size());
+        for (std::size_t i = 0; i < scene.objects.size(); ++i) objectIndex.emplace(scene.objects[i].name, int(i));
+        for (std::size_t i = 0; i < parents.size(); ++i) {
+            if (!parents[i]) continue;
+            const auto found = objectIndex.find(parents[i]->name);
+            scene.objects[i].parent = found != objectIndex.end() ? found->second : resolveObject(L, scene, *parents[i]);
+        }
+        // Cycles in the hierarchy: each chain is walked until it reaches an object already known to be
+        // acyclic, so the whole check is linear in the number of objects
+        std::vector<char> acyclic(scene.objects.size(), 0);
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-            std::vector<std::size_t> chain{i};
-            for (int p = scene.objects[i].parent; p >= 0; p = scene.objects[std::size_t(p)].parent) {
-                if (std::size_t(p) == i) {
+            std::vector<std::size_t> chain;
+            std::unordered_map<std::size_t, std::size_t> onChain;  // object -> its place in chain
+            for (std::size_t c = i;;) {
+                if (acyclic[c]) break;
+                if (const auto at = onChain.find(c); at != onChain.end()) {
+                    // A cycle: named from its first object in the file, and reported at that object's parent key
+                    std::vector<std::size_t> cycle(chain.begin() + std::ptrdiff_t(at->second), chain.end());
+                    std::rotate(cycle.begin(), std::min_element(cycle.begin(), cycle.end()), cycle.end());
                     std::string names;
-                    for (std::size_t c : chain) names += scene.objects[c].name + " -> ";
-                    L.fail(*parents[i]->node, parents[i]->path, "the parent hierarchy has a cycle: " + names + scene.objects[i].name);
+                    for (std::size_t k : cycle) names += scene.objects[k].name + " -> ";
+                    const std::size_t first = cycle.front();
+                    L.fail(*parents[first]->node, parents[first]->path, "the parent hierarchy has a cycle: " + names + scene.objects[first].name);
                 }
-                if (chain.size() > scene.objects.size()) break;  // a cycle not through i: found from its own members
-                chain.push_back(std::size_t(p));
+                onChain.emplace(c, chain.size());
+                chain.push_back(c);
+                const int p = scene.objects[c].parent;
+                if (p < 0) break;
+                c = std::size_t(p);
             }
+            for (std::size_t c : chain) acyclic[c] = 1;
         }
     }
     if (const Node* n = top.get("camera")) readCamera(L, *n, scene);
@@ -441,9 +485,20 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
 }
 
 SceneDesc loadScene(const std::string& path) {
+    checkRead(path);
     std::error_code ec;
-    if (!fs::exists(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
+    if (!fs::exists(path, ec)) {
+        // A folder on the way that cannot be searched is not a missing file
+        if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+            throw Error(ErrorKind::MissingInput, path + ": cannot be read: " + ec.message());
+        throw Error(ErrorKind::MissingInput, path + ": no such file");
+    }
     if (fs::is_directory(path, ec)) throw Error(ErrorKind::MissingInput, path + ": is a folder, not a scene file");
+    // Refused before it is read: a scene file is text a person writes (the largest example is a few kB)
+    const std::uintmax_t bytes = fs::file_size(path, ec);
+    if (!ec && bytes > kMaxSceneFileBytes)
+        throw Error(ErrorKind::Data, path + ": " + std::to_string(bytes) + " bytes is more than a scene file may hold (" +
+                                         std::to_string(kMaxSceneFileBytes >> 20) + " MiB)");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot be read");
     std::ostringstream text;

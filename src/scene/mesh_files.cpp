@@ -1,6 +1,8 @@
 #include <keyray/scene/mesh_files.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
+#include <keyray/core/text.hpp>
 
 #include <tiny_obj_loader.h>
 
@@ -20,7 +22,9 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <thread>
@@ -31,11 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::Data, path + ": " + what); }
-
-void requireFile(const std::string& path) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
-}
 
 bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
@@ -143,9 +142,9 @@ std::size_t checkObjNumbers(const std::string& path, const std::string& text) {
                 // strtod stops at the white space or line end after the word at the latest
                 char* stop = nullptr;
                 const double value = std::strtod(begin, &stop);
-                if (stop != p) fail(path + ":" + std::to_string(number), "expected a number, got '" + std::string(begin, p) + "'");
+                if (stop != p) fail(path + ":" + std::to_string(number), "expected a number, got " + excerpt(std::string_view(begin, std::size_t(p - begin))));
                 if (!std::isfinite(value))
-                    fail(path + ":" + std::to_string(number), "expected a finite number, got '" + std::string(begin, p) + "'");
+                    fail(path + ":" + std::to_string(number), "expected a finite number, got " + excerpt(std::string_view(begin, std::size_t(p - begin))));
             }
         }
         p = eol + 1;
@@ -230,6 +229,31 @@ private:
 // triangle sphere)
 constexpr double kParsed = 0.75;
 
+/// An OBJ's material libraries (`mtllib`), each resolved by resolveModelReference: inside the model's
+/// folder tree, a regular file (not `../../dev/zero`), or the first refusal is kept for after the parse
+class ContainedMaterialReader : public tinyobj::MaterialReader {
+public:
+    explicit ContainedMaterialReader(const std::string& model) : model_(model) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials, std::map<std::string, int>* names,
+                    std::string* warn, std::string* err) override {
+        if (error) return false;
+        try {
+            std::ifstream in(resolveModelReference(model_, name, "material library"));
+            tinyobj::LoadMtl(names, materials, &in, warn, err);
+            return true;
+        } catch (const Error& e) {
+            error = e;
+            return false;
+        }
+    }
+
+    std::optional<Error> error;
+
+private:
+    std::string model_;
+};
+
 /// Union-find over the few corners around one vertex
 unsigned root(std::vector<unsigned>& parent, unsigned i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
@@ -248,13 +272,14 @@ LoadProgress progressFromEnvironment() {
 }
 
 std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::Smoothing& smoothing, const LoadProgress& progress) {
-    requireFile(path);
+    requireReadableFile(path);
     std::string text = readWhole(path);
     Reporter report(progress, path);
 
     // The pre-scan runs beside tinyobjloader's parse (the text is only read by both); its errors come
     // first, as if it had run before
     std::exception_ptr scanError;
+    std::optional<Error> materialError;
     std::thread scan([&] {
         try {
             report.triangles(checkObjNumbers(path, text));
@@ -270,15 +295,16 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     try {
         ProgressBuffer buffer(text, [&](double f) { report.at(kParsed * f); });
         std::istream in(&buffer);
-        const std::string base = fs::path(path).parent_path().string();
-        tinyobj::MaterialFileReader materialReader(base.empty() ? "" : base + "/");
+        ContainedMaterialReader materialReader(path);
         parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &materialReader, true);
+        if (materialReader.error) materialError = *materialReader.error;
     } catch (...) {
         scan.join();
         throw;
     }
     scan.join();
     if (scanError) std::rethrow_exception(scanError);
+    if (materialError) throw *materialError;
     if (!parsed) fail(path, err.empty() ? "cannot be read as OBJ" : err.substr(0, err.find('\n')));
     std::string().swap(text);
 
@@ -453,8 +479,10 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     return mesh;
 }
 
+constexpr long kMaxPatches = 100'000;
+
 std::vector<BezierPatch> readBezierPatches(const std::string& path) {
-    requireFile(path);
+    requireReadableFile(path);
     std::ifstream in(path);
     if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot be read");
     int lineNumber = 0;
@@ -471,15 +499,15 @@ std::vector<BezierPatch> readBezierPatches(const std::string& path) {
     {
         std::istringstream first = next();
         std::string rest;
-        if (!(first >> count) || (first >> rest) || count < 1 || count > 100000)
-            fail(where(), "expected the number of patches, got '" + line + "'");
+        if (!(first >> count) || (first >> rest) || count < 1 || count > kMaxPatches)
+            fail(where(), "expected the number of patches (1 to " + std::to_string(kMaxPatches) + "), got " + excerpt(line));
     }
     std::vector<BezierPatch> patches(static_cast<std::size_t>(count));
     for (BezierPatch& patch : patches) {
         std::istringstream degrees = next();
         int du = 0, dv = 0;
         std::string rest;
-        if (!(degrees >> du >> dv) || (degrees >> rest)) fail(where(), "expected the patch degrees '3 3', got '" + line + "'");
+        if (!(degrees >> du >> dv) || (degrees >> rest)) fail(where(), "expected the patch degrees '3 3', got " + excerpt(line));
         if (du != 3 || dv != 3) fail(where(), "only bicubic patches are supported (degrees 3 3), got " + std::to_string(du) + " " + std::to_string(dv));
         for (glm::dvec3& point : patch) {
             std::istringstream numbers = next();
@@ -494,8 +522,8 @@ std::vector<BezierPatch> readBezierPatches(const std::string& path) {
                 } catch (const std::exception&) {
                     used = 0;
                 }
-                if (used != words[std::size_t(c)].size()) fail(where(), "expected a number, got '" + words[std::size_t(c)] + "'");
-                if (!std::isfinite(v)) fail(where(), "expected a finite number, got '" + words[std::size_t(c)] + "'");
+                if (used != words[std::size_t(c)].size()) fail(where(), "expected a number, got " + excerpt(words[std::size_t(c)]));
+                if (!std::isfinite(v)) fail(where(), "expected a finite number, got " + excerpt(words[std::size_t(c)]));
                 point[c] = v;
             }
         }

@@ -12,6 +12,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
 #include <vector>
 
@@ -54,10 +56,9 @@ public:
     MapReader(const Loader& loader, const Node& node, std::string path);
 
     const Node* get(std::string_view key) {
-        known_.push_back(key);
-        for (const auto& [k, v] : node_.entries)
-            if (k->text == key) return v;
-        return nullptr;
+        if (asked_.insert(key).second) known_.push_back(key);
+        const auto found = values_.find(key);
+        return found == values_.end() ? nullptr : found->second;
     }
 
     const Node& require(std::string_view key, const std::string& hint = "") {
@@ -77,7 +78,10 @@ private:
     const Loader& loader_;
     const Node& node_;
     std::string path_;
-    std::vector<std::string_view> known_;
+    std::vector<std::string_view> known_;  // the keys asked for, in order (for suggestions)
+    // Lookups by hash, so that reading a mapping is linear in its keys (a mapping of materials asks for all of them)
+    std::unordered_set<std::string_view> asked_;
+    std::unordered_map<std::string_view, const Node*> values_;
 };
 
 std::string indexPath(const std::string& path, std::size_t i);
@@ -89,6 +93,9 @@ std::string indexPath(const std::string& path, std::size_t i);
 bool isNumber(const Node& node);
 double number(const Loader& L, const Node& node, const std::string& path);
 long integer(const Loader& L, const Node& node, const std::string& path, long minimum);
+/// A whole number in [minimum, maximum], read at full (64-bit) range and checked before any narrowing:
+/// 4294967298 is refused, not wrapped to 2.
+long integerIn(const Loader& L, const Node& node, const std::string& path, long minimum, long maximum);
 bool boolean(const Loader& L, const Node& node, const std::string& path);
 std::string text(const Loader& L, const Node& node, const std::string& path);
 

@@ -10,6 +10,10 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <sys/wait.h>
+#include <thread>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +64,17 @@ void writeFrames(const TempFolder& dir, int first, int last, int w, int h, const
         std::snprintf(name, sizeof name, pattern.c_str(), f);
         io::writeImageAtomically(image, dir.file(name), OIIO::TypeDesc::UINT8);
     }
+}
+
+/// A stand-in ffmpeg in DIR/bin: it lists the libx264 encoder and the mp4 muxer, and otherwise runs \p body
+/// (a shell script's lines)
+void fakeFfmpeg(const TempFolder& dir, const std::string& body) {
+    fs::create_directories(dir.file("bin"));
+    const std::string fake = dir.write("bin/ffmpeg",
+                                       "#!/bin/sh\n"
+                                       "case \"$2\" in -encoders) echo ' V..... libx264 H.264'; exit 0;; -muxers) echo '  E mp4 MP4'; exit 0;; esac\n" +
+                                           body);
+    fs::permissions(fake, fs::perms::owner_all);
 }
 
 /// Every file under \p folder with its modification time
@@ -138,6 +153,49 @@ TEST(Video, MissingFfmpegIsAClearError) {
     setenv("PATH", path.c_str(), 1);
     EXPECT_EQ(r.code, kExitUnavailable);
     EXPECT_EQ(r.err, "ffmpeg is not installed (Debian: apt-get install ffmpeg)\n");
+}
+
+TEST(Video, SigtermStopsFfmpegAndLeavesNoTemporaryVideoOrFolder) {
+    // A stand-in ffmpeg that lists the encoder and muxer, starts its output and then encodes "forever"
+    // (30 s): the signal must stop it, not wait for it
+    TempFolder dir("video-sigterm");
+    writeFrames(dir, 1, 3, 16, 16);
+    fakeFfmpeg(dir, "for last; do :; done\n"
+                    "echo partial > \"$last\"\n"
+                    "exec sleep 30\n");
+    fs::create_directories(dir.file("tmp"));
+    const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+    const char* tmp = std::getenv("TMPDIR");
+    const std::string savedTmp = tmp ? tmp : "";
+    setenv("PATH", (dir.file("bin") + ":" + path).c_str(), 1);
+    setenv("TMPDIR", dir.file("tmp").c_str(), 1);
+
+    testing::Result result;
+    std::thread video([&] { result = runCli({"video", dir.file("seq/f_####.png"), "-o", dir.file("out.mp4")}); });
+    // Once ffmpeg has started its output, keyray's handler is installed: signal this process
+    const auto started = std::chrono::steady_clock::now();
+    auto temporaryVideo = [&] {
+        for (const auto& entry : fs::directory_iterator(dir.path()))
+            if (entry.path().filename().string().rfind(".out.tmp", 0) == 0) return true;
+        return false;
+    };
+    while (!temporaryVideo() && std::chrono::steady_clock::now() - started < std::chrono::seconds(20))
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto signalled = std::chrono::steady_clock::now();
+    kill(getpid(), SIGTERM);
+    video.join();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+    setenv("PATH", path.c_str(), 1);
+    if (tmp) setenv("TMPDIR", savedTmp.c_str(), 1);
+    else unsetenv("TMPDIR");
+
+    EXPECT_EQ(result.code, 143) << result.err;
+    EXPECT_EQ(result.err, "keyray: stopped by SIGTERM while encoding " + dir.file("out.mp4") + "; ffmpeg stopped, no video written\n");
+    EXPECT_LT(seconds, 5.0);  // ffmpeg stopped, not waited for
+    EXPECT_FALSE(fs::exists(dir.file("out.mp4")));
+    EXPECT_FALSE(temporaryVideo());
+    EXPECT_TRUE(fs::is_empty(dir.file("tmp")));  // the keyray-video-* folder is gone
+    EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1);  // ffmpeg reaped: no child left
 }
 
 TEST(Video, ArgumentsAreAVectorWithThePlayerFriendlyEncoding) {
@@ -259,14 +317,9 @@ TEST(Video, AVideoWithAnotherFrameCountThanAskedForIsNotWritten) {
     TempFolder dir("video-count");
     writeFrames(dir, 1, 3, 16, 16);
     // An ffmpeg that has the encoder and muxer but reports 2 frames encoded
-    fs::create_directories(dir.file("bin"));
-    const std::string fake = dir.write("bin/ffmpeg",
-                                       "#!/bin/sh\n"
-                                       "case \"$2\" in -encoders) echo ' V..... libx264 H.264'; exit 0;; -muxers) echo '  E mp4 MP4'; exit 0;; esac\n"
-                                       "previous=''\n"
-                                       "for a in \"$@\"; do [ \"$previous\" = -progress ] && echo frame=2 > \"$a\"; previous=\"$a\"; done\n"
-                                       ": > \"$previous\"\n");
-    fs::permissions(fake, fs::perms::owner_all);
+    fakeFfmpeg(dir, "previous=''\n"
+                    "for a in \"$@\"; do [ \"$previous\" = -progress ] && echo frame=2 > \"$a\"; previous=\"$a\"; done\n"
+                    ": > \"$previous\"\n");
     const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
     setenv("PATH", (dir.file("bin") + ":" + path).c_str(), 1);
     const auto r = runCli({"video", dir.file("seq/f_####.png"), "-o", dir.file("out.mp4")});

@@ -4,6 +4,7 @@
 #include "../cli/cli_runner.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 #include <keyray/io/atomic_file.hpp>
 #include <keyray/io/image_file.hpp>
 
@@ -11,7 +12,9 @@
 
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <cerrno>
 #include <csignal>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -45,6 +48,40 @@ TEST(AtomicFile, WritesTheWholeFileAndLeavesNoTemporary) {
     // Unpredictable names: two temporaries of one file differ
     EXPECT_NE(temporaryPath(dir.file("a.png")), temporaryPath(dir.file("a.png")));
     EXPECT_EQ(fs::path(temporaryPath(dir.file("f_0001.png"))).filename().string().rfind(".f_0001.tmp" + std::to_string(getpid()) + "-", 0), 0u);
+}
+
+TEST(AtomicFile, ASymlinkAtTheDestinationIsReplacedNeverWrittenThrough) {
+    // Another user's symlink in a shared folder, pointing at a file a root render must not overwrite
+    TempFolder dir("symlink");
+    const std::string victim = dir.write("victim.txt", "precious");
+    fs::create_symlink(victim, dir.file("f_0001.png"));
+    writeFileAtomically(dir.file("f_0001.png"), "frame", 5);
+    EXPECT_EQ(readBytes(victim), "precious");
+    EXPECT_FALSE(fs::is_symlink(dir.file("f_0001.png")));
+    EXPECT_EQ(readBytes(dir.file("f_0001.png")), "frame");
+    // The temporary is opened O_CREAT | O_EXCL | O_NOFOLLOW: a file or symlink planted under its name is
+    // never opened (checked here on the name keyray would use, planted as a symlink)
+    const std::string planted = temporaryPath(dir.file("g.png"));
+    fs::create_symlink(victim, planted);
+    EXPECT_LT(::open(planted.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666), 0);
+    EXPECT_EQ(errno, EEXIST);
+    EXPECT_EQ(readBytes(victim), "precious");
+}
+
+TEST(AtomicFile, UnderConfinementAWriteOutsideTheFolderIsRefused) {
+    TempFolder inside("confined"), outside("outside");
+    setConfinement(inside.path().string());
+    writeFileAtomically(inside.file("a.bin"), "in", 2);
+    try {
+        writeFileAtomically(outside.file("a.bin"), "out", 3);
+        ADD_FAILURE();
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::NotPermitted);
+        EXPECT_EQ(std::string(e.what()), outside.file("a.bin") + ": writing outside the confinement folder " + confinement() + " (--confine)");
+    }
+    setConfinement("");
+    EXPECT_EQ(names(outside.path()), std::vector<std::string>{});
+    EXPECT_EQ(readBytes(inside.file("a.bin")), "in");
 }
 
 TEST(AtomicFile, AShortWriteIsAnIoErrorAndTheEarlierFileStays) {

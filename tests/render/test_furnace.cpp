@@ -45,7 +45,7 @@ glm::dvec3 meanOver(const Film& film, int x0, int y0, int x1, int y1) {
     glm::dvec3 sum(0);
     int n = 0;
     for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x, ++n) sum += glm::dvec3(film.at(x, y).radiance / film.at(x, y).samples);
+        for (int x = x0; x <= x1; ++x, ++n) sum += glm::dvec3(film.at(x, y).meanRadiance());
     return sum / double(n);
 }
 

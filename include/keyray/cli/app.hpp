@@ -17,6 +17,7 @@ enum ExitCode : int {
     kExitSoftware = 70,       ///< internal error
     kExitCannotCreate = 73,   ///< an output file cannot be created
     kExitIoError = 74,        ///< reading or writing failed part-way
+    kExitNoPermission = 77,   ///< a read or write outside the confinement folder (--confine)
 };
 
 /// Runs the keyray command line. Normal output goes to \p out, diagnostics to \p err.

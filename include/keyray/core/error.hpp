@@ -15,6 +15,7 @@ enum class ErrorKind {
     CannotCreate,  ///< an output file or folder cannot be created
     Io,            ///< reading or writing failed part-way
     Unavailable,   ///< a program keyray runs (ffmpeg) is not installed
+    NotPermitted,  ///< a read or write outside the confinement folder (--confine)
     Internal,      ///< a bug, or a library failing unexpectedly
 };
 

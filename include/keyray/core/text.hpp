@@ -25,6 +25,16 @@ std::string lowerExtension(const std::string& path);
 /// caller checks the range.
 std::optional<std::pair<int, int>> parseWidthHeight(std::string_view text);
 
+/// \p text with every control character and byte outside printable ASCII written as \xNN (newlines
+/// and tabs kept when \p keepLines), so that a message never sends raw bytes or escape sequences to a
+/// terminal.
+std::string escapeControl(std::string_view text, bool keepLines = false);
+
+/// What a message may quote of text read from a file: at most \p maxLength characters (20), escaped, in
+/// quotes, with "..." when cut ("'3 3 x'"); a line holding a NUL byte or another control character is
+/// "binary data" and nothing of it is quoted.
+std::string excerpt(std::string_view text, std::size_t maxLength = 20);
+
 /// The shortest decimal text that reads back as exactly \p value.
 std::string formatNumber(double value);
 

@@ -16,6 +16,9 @@ struct VideoOptions {
 
 struct VideoResult {
     int firstFrame = 0, frames = 0;
+    /// SIGINT or SIGTERM when one stopped the encoding: ffmpeg was stopped, nothing was written (no
+    /// temporary video or folder left); the command exits 128 + the signal.
+    int stoppedBySignal = 0;
 };
 
 /// Checks, before anything is rendered, that \p output can be encoded: a known container (.mp4, .mov,

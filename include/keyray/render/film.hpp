@@ -14,16 +14,40 @@
 namespace keyray::render {
 
 struct Pixel {
-    glm::vec3 radiance{0};
-    float samples = 0;   ///< finite samples taken
-    float coverage = 0;  ///< samples whose camera ray hit a surface
+    glm::vec3 radiance{0};     ///< sum of the samples since the last flush into radianceFlushed
+    std::uint32_t samples = 0;   ///< finite samples taken (a float counter stopped at 2^24)
+    std::uint32_t coverage = 0;  ///< samples whose camera ray hit a surface
     float depth = 0;     ///< sum of camera-space depth over covering samples
     glm::vec3 normal{0}, albedo{0};
+    /// Every kFlush samples the float sum moves here, so that millions of samples still add up (a float
+    /// sum of 20 M samples of 0.3 came out 0.37)
+    glm::dvec3 radianceFlushed{0};
+    static constexpr std::uint32_t kFlush = 4096;
+
+    void addRadiance(const glm::vec3& l) {
+        radiance += l;
+        if (++samples % kFlush == 0) {
+            radianceFlushed += glm::dvec3(radiance);
+            radiance = glm::vec3(0);
+        }
+    }
+    /// The mean radiance: below kFlush samples exactly the float mean it always was
+    glm::vec3 meanRadiance() const {
+        if (samples == 0) return glm::vec3(0);
+        if (samples < kFlush) return radiance / float(samples);
+        return glm::vec3((radianceFlushed + glm::dvec3(radiance)) / double(samples));
+    }
 };
 
 class Film {
 public:
     Film(int width, int height) : width_(width), height_(height), pixels_(std::size_t(width) * std::size_t(height)) {}
+    /// About the most memory a frame of this size takes at once: the film, and the float images made
+    /// from it to write a PNG or EXR.
+    static std::size_t bytesNeeded(int width, int height, bool aovs) {
+        const std::size_t images = (aovs ? 11 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
+        return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
+    }
     int width() const { return width_; }
     int height() const { return height_; }
     Pixel& at(int x, int y) { return pixels_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }

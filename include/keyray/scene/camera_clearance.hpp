@@ -28,7 +28,8 @@ struct CameraClearanceProblem {
 };
 
 /// Every object the camera is inside of, or within \p clearance of, at any frame of the render range,
-/// one entry per object in the scene's order.
+/// one entry per object in the scene's order. Ranges longer than 20 million / objects frames (at least
+/// 100) are checked at evenly spaced frames.
 std::vector<CameraClearanceProblem> checkCameraClearance(const SceneDesc& scene, double clearance = kCameraClearance);
 
 }  // namespace keyray::scene

@@ -1,0 +1,3 @@
+keyray: 1
+objects:
+  - {name: pot, shape: {type: bezier_patches, file: truncated.bpt}}

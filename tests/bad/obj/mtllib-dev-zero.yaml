@@ -1,0 +1,3 @@
+keyray: 1
+objects:
+  - {name: model, shape: {type: mesh, file: mtllib-dev-zero.obj}}

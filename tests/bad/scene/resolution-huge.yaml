@@ -1,0 +1,2 @@
+keyray: 1
+render: {resolution: [99999999999, 2]}

@@ -1,0 +1,2 @@
+keyray: 1
+render: {spp: 4294967296}
