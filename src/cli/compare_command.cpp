@@ -11,6 +11,7 @@
 #include <keyray/io/sequence.hpp>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +28,9 @@
 
 namespace keyray::cli {
 namespace {
+
+/// The largest image side compare reads: the largest frame keyray renders
+constexpr int kLargestSide = 32768;
 
 namespace fs = std::filesystem;
 
@@ -176,6 +180,17 @@ Command addCompare(CLI::App& app) {
                     auto read = [&](const std::string& path, std::optional<OIIO::ImageBuf>& image) {
                         if (path.empty()) return;
                         checkRead(path);  // --confine
+                        // The size the header claims, before any pixel is allocated (a PNG claiming
+                        // 100000x100000 asked for 120 GB)
+                        if (auto input = OIIO::ImageInput::open(path)) {
+                            const OIIO::ImageSpec& spec = input->spec();
+                            if (spec.width > kLargestSide || spec.height > kLargestSide || spec.depth > 1) {
+                                r.verdict = io::Verdict::Fail;
+                                r.problem = path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                            " is larger than keyray compares (" + std::to_string(kLargestSide) + " pixels a side)";
+                                return;
+                            }
+                        }
                         OIIO::ImageBuf buffer(path);
                         if (!buffer.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
                             r.verdict = io::Verdict::Fail;

@@ -9,6 +9,7 @@
 #                 args: validate scene/frames-int-max.yaml     (words; run from WORK_DIR/bad)
 #                 exit: 65
 #                 stderr: scene/frames-int-max.yaml:2:...      (one line each; none: stderr is empty)
+#                 stdout-has: FAIL: compare/truncated.png: ...  (a line standard output must contain)
 #                 timeout: 10                                  (seconds; default 10, x5 under the sanitizers)
 #                 needs: non-root                              (as root: run as nobody, permissions do not apply to root)
 #                 env: KEYRAY_CONFINE=confine/jail             (variables for this case)
@@ -51,8 +52,13 @@ for case in "${cases[@]}"; do
   got_exit=$?
   # Absolute paths in messages (the --confine folder) are written relative to the corpus folder
   got_err=$(sed "s|$(pwd -P)/|./|g" "$work/stderr")
+  missing_out=$(sed -n 's/^stdout-has: //p' "$file" | while IFS= read -r line; do grep -qF -- "$line" "$work/stdout" || echo "$line"; done)
   if [ "$got_exit" = 124 ] || [ "$got_exit" = 137 ]; then
     echo "FAIL $case: no answer within $limit s"
+    failed=$((failed + 1))
+  elif [ -n "$missing_out" ]; then
+    echo "FAIL $case: keyray $args"
+    echo "  standard output lacks: $missing_out"
     failed=$((failed + 1))
   elif [ "$got_exit" != "$want_exit" ] || [ "$got_err" != "$want_err" ]; then
     echo "FAIL $case: keyray $args"
