@@ -3,7 +3,7 @@
 #   make test            installs what is missing, builds, runs the whole test suite
 #   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
 #   make lint            clang-tidy (the checks in .clang-tidy) over src/, with build/'s compile commands
-#   make test-fuzz       the libFuzzer targets built with Clang in build-fuzz/, each run FUZZ_SECONDS (45)
+#   make test-fuzz       the libFuzzer targets built with Clang in build-fuzz/, each run FUZZ_SECONDS (45), JOBS at a time
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -53,12 +53,12 @@ test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
 $(FUZZ_BUILD)/CMakeCache.txt:
 	cmake -S . -B $(FUZZ_BUILD) $(FUZZ_FLAGS)
 
-# Each target FUZZ_SECONDS on one core, one after the other; a finding fails (docs/testing.md, "Fuzzing")
+# Each target FUZZ_SECONDS on one core, JOBS of them at a time; a finding fails (docs/testing.md, "Fuzzing")
 test-fuzz: deps
 	@scripts/install-deps.sh fuzz
 	$(MAKE) $(FUZZ_BUILD)/CMakeCache.txt
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
-	scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+	FUZZ_PARALLEL=$(JOBS) scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 # compile_commands.json is written when build/ is configured: nothing needs compiling first
 lint: $(BUILD)/CMakeCache.txt
