@@ -180,6 +180,11 @@ Command addCompare(CLI::App& app) {
                     auto read = [&](const std::string& path, std::optional<OIIO::ImageBuf>& image) {
                         if (path.empty()) return;
                         checkRead(path);  // --confine
+                        if (io::isTruncatedPng(path)) {
+                            r.verdict = io::Verdict::Fail;
+                            r.problem = path + ": cannot read: it is truncated (a PNG without its IEND end chunk)";
+                            return;
+                        }
                         // The size the header claims, before any pixel is allocated (a PNG claiming
                         // 100000x100000 asked for 120 GB)
                         if (auto input = OIIO::ImageInput::open(path)) {

@@ -65,6 +65,11 @@ bool pngLacksItsEnd(const std::string& path, std::size_t size) {
 
 }  // namespace
 
+bool isTruncatedPng(const std::string& path) {
+    struct stat info {};
+    return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) && pngLacksItsEnd(path, std::size_t(info.st_size));
+}
+
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode) {
     checkRead(path);
     ExistingImage result;

@@ -37,6 +37,10 @@ std::vector<int> parseFrameSelection(const std::string& text) {
         if (last < first) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' ends before it starts");
         if (step < 1) throw Error(ErrorKind::Usage, "--frames: the step in '" + part + "' must be at least 1");
         if (last - first > 10'000'000) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' is too long");
+        // The whole selection, before it is made: "1-6000130" took over 10 s to fill and sort under the
+        // sanitizers (fuzz_frames), and a million frames is 11 hours of video at 24 fps
+        if (double(frames.size()) + double(last - first) / double(step) >= 1'000'000)
+            throw Error(ErrorKind::Usage, "--frames: more than 1000000 frames selected");
         for (long f = first; f <= last; f += step) frames.push_back(int(f));
     }
     if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no frames selected");

@@ -190,16 +190,17 @@ std::string findProgram(const std::string& program) {
     return "";
 }
 
-/// Waits for the child \p pid. While a StopOnSignals guard lives and a SIGINT or SIGTERM has come, the
-/// child gets SIGTERM (then SIGKILL after 5 s): it must not go on writing after keyray has stopped.
-void waitFor(pid_t pid, int& status) {
+/// Waits for the child \p pid. With \p stoppable (a StopOnSignals guard lives) and a SIGINT or SIGTERM
+/// come, the child gets SIGTERM (then SIGKILL after 5 s): it must not go on writing after keyray has
+/// stopped. Without, a signal recorded by an earlier guard is no reason to stop.
+void waitFor(pid_t pid, int& status, bool stoppable) {
     using namespace std::chrono_literals;
     const auto poll = 20ms;
     std::optional<std::chrono::steady_clock::time_point> stopped;
     for (;;) {
         const pid_t done = waitpid(pid, &status, WNOHANG);
         if (done == pid || (done < 0 && errno != EINTR)) return;
-        if (stopSignal() && !stopped) {
+        if (stoppable && stopSignal() && !stopped) {
             ::kill(pid, SIGTERM);
             stopped = std::chrono::steady_clock::now();
         } else if (stopped && std::chrono::steady_clock::now() - *stopped > 5s) {
@@ -209,7 +210,11 @@ void waitFor(pid_t pid, int& status) {
     }
 }
 
-int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors) {
+namespace {
+
+/// runProgram, and with \p stoppable a SIGINT or SIGTERM (while a StopOnSignals guard lives) stops the program
+int spawnAndWait(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors,
+                 bool stoppable) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(program.c_str()));
     for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
@@ -225,11 +230,17 @@ int runProgram(const std::string& program, const std::vector<std::string>& argum
     const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     int status = 0;
-    if (spawned == 0) waitFor(pid, status);
+    if (spawned == 0) waitFor(pid, status, stoppable);
     output = readWholeFile(outName);
     errors = readWholeFile(errName);
     if (spawned != 0) return 127;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors) {
+    return spawnAndWait(program, arguments, output, errors, false);
 }
 
 int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& errors) {
@@ -308,7 +319,8 @@ VideoResult encodeFrames(const std::string& label, int first, int last, const st
     {
         // A SIGINT or SIGTERM stops ffmpeg too; its unfinished video and our folder are removed below
         const StopOnSignals stopGuard;
-        status = runProgram(ffmpeg, args, errors);
+        std::string printed;
+        status = spawnAndWait(ffmpeg, args, printed, errors, true);
         signal = stopSignal();
     }
     std::error_code ec;

@@ -26,6 +26,12 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::Data, path + ": " + what); }
 
+/// The buffer of a view, checked (a view naming a missing buffer was read past the list: found by fuzz_gltf)
+const tinygltf::Buffer& bufferOf(const std::string& path, const tinygltf::Model& m, const tinygltf::BufferView& view) {
+    if (view.buffer < 0 || std::size_t(view.buffer) >= m.buffers.size()) fail(path, "a buffer view names buffer " + std::to_string(view.buffer) + ", which does not exist");
+    return m.buffers[std::size_t(view.buffer)];
+}
+
 /// Reads accessor \p index as floats: count x components. Checks bounds and finiteness.
 std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m, int index, int components) {
     if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
@@ -35,7 +41,7 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
         fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
     if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
     const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
-    const tinygltf::Buffer& buffer = m.buffers[std::size_t(view.buffer)];
+    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
     const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
     const std::size_t start = view.byteOffset + a.byteOffset;
     if (a.count > 0 && start + stride * (a.count - 1) + std::size_t(components) * 4 > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
@@ -52,9 +58,12 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
 }
 
 std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model& m, int index) {
-    const tinygltf::Accessor& a = m.accessors.at(std::size_t(index));
-    const tinygltf::BufferView& view = m.bufferViews.at(std::size_t(a.bufferView));
-    const tinygltf::Buffer& buffer = m.buffers.at(std::size_t(view.buffer));
+    // Every index checked (std::vector::at threw std::out_of_range: an internal error, not a message)
+    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
+    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
     const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 4;
     if (size == 4 && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) fail(path, "accessor " + std::to_string(index) + ": indices must be unsigned integers");
     const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(size), start = view.byteOffset + a.byteOffset;
@@ -151,27 +160,27 @@ tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
     callbacks.user_data = &files;
     callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
     callbacks.FileExists = [](const std::string& path, void* data) {
-        auto& files = *static_cast<ContainedFiles*>(data);
-        if (files.error) return false;
+        auto& state = *static_cast<ContainedFiles*>(data);
+        if (state.error) return false;
         try {
-            resolveModelReference(files.model, referenceOf(files, path), "file");
+            resolveModelReference(state.model, referenceOf(state, path), "file");
             return true;
         } catch (const Error& e) {
-            files.error = e;
+            state.error = e;
             return false;
         }
     };
     callbacks.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& path, void* data) {
-        auto& files = *static_cast<ContainedFiles*>(data);
+        auto& state = *static_cast<ContainedFiles*>(data);
         try {
-            const bool model = path == files.model;
-            const std::string file = model ? path : resolveModelReference(files.model, referenceOf(files, path), "file");
+            const bool model = path == state.model;
+            const std::string file = model ? path : resolveModelReference(state.model, referenceOf(state, path), "file");
             std::ifstream in(file, std::ios::binary);
             out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
             if (in.bad()) throw Error(ErrorKind::Io, file + ": read error");
             return true;
         } catch (const Error& e) {
-            if (!files.error) files.error = e;
+            if (!state.error) state.error = e;
             if (err) *err = e.what();
             return false;
         }
@@ -227,9 +236,15 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             if (node.rotation.size() == 4) r = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
             if (node.scale.size() == 3) s = glm::dvec3(node.scale[0], node.scale[1], node.scale[2]);
         }
-        o.position = Vec3Channel(t);
-        o.orientation = QuatChannel(r);
-        o.scale = Vec3Channel(s);
+        // A rotation of length 0 (or a matrix that does not decompose) made QuatChannel throw its own
+        // error through the import (found by fuzz_gltf): the node is named instead
+        try {
+            o.position = Vec3Channel(t);
+            o.orientation = QuatChannel(r);
+            o.scale = Vec3Channel(s);
+        } catch (const anim::ChannelError& e) {
+            fail(path, "node " + std::to_string(n) + ": " + e.what());
+        }
         objectOfNode[int(n)] = firstIndex + int(objects.size());
         objects.push_back(o);
         if (node.mesh < 0) continue;

@@ -468,7 +468,10 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                     std::string names;
                     for (std::size_t k : cycle) names += scene.objects[k].name + " -> ";
                     const std::size_t first = cycle.front();
-                    L.fail(*parents[first]->node, parents[first]->path, "the parent hierarchy has a cycle: " + names + scene.objects[first].name);
+                    const std::string message = "the parent hierarchy has a cycle: " + names + scene.objects[first].name;
+                    // Imported glTF nodes have no parent key of their own: their object's place in the file
+                    if (!parents[first]) L.fail(*nodes[first], "objects", message);
+                    L.fail(*parents[first]->node, parents[first]->path, message);
                 }
                 onChain.emplace(c, chain.size());
                 chain.push_back(c);

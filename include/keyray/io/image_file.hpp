@@ -37,6 +37,10 @@ struct ExistingImage {
     std::string attribute;  ///< Image: the value of the requested string attribute, or empty
 };
 
+/// Whether \p path is a PNG (by its signature) cut short: its last 12 bytes are not the IEND chunk. Told
+/// before libpng sees the file, whose error path (a longjmp through OpenImageIO) leaks.
+bool isTruncatedPng(const std::string& path);
+
 /// Looks at \p path without following a symbolic link; with \p decode, reads every pixel so that a
 /// truncated file counts as Unreadable. Returns the string attribute \p attribute of a readable image.
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode = true);
