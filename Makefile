@@ -4,6 +4,7 @@
 #   make test-sanitize   the whole test suite again, built with AddressSanitizer and UBSan in build-sanitize/
 #   make lint            clang-tidy (the checks in .clang-tidy) over src/, with build/'s compile commands
 #   make test-slurm      the farm path on a real one-node Slurm started here (root; installs slurm-wlm and munge)
+#   make test-fuzz       the libFuzzer targets built with Clang in build-fuzz/, each run FUZZ_SECONDS (45), JOBS at a time
 
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -13,7 +14,13 @@ SANITIZE_BUILD ?= build-sanitize
 SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
-.PHONY: all deps build binary demo test test-sanitize test-slurm lint bench clean
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 45
+# -O1 -g as the sanitizer build; only the libraries the targets need, no tests or man page
+FUZZ_FLAGS ?= -DKEYRAY_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_TESTS=OFF -DKEYRAY_BUILD_BENCHMARKS=OFF -DKEYRAY_BUILD_MAN_PAGE=OFF
+
+.PHONY: all deps build binary demo test test-sanitize test-slurm test-fuzz lint bench clean
 
 all: build
 
@@ -49,6 +56,16 @@ test-sanitize: deps $(SANITIZE_BUILD)/CMakeCache.txt
 test-slurm: binary
 	timeout 600 scripts/test-slurm.sh $(BUILD)
 
+$(FUZZ_BUILD)/CMakeCache.txt:
+	cmake -S . -B $(FUZZ_BUILD) $(FUZZ_FLAGS)
+
+# Each target FUZZ_SECONDS on one core, JOBS of them at a time; a finding fails (docs/testing.md, "Fuzzing")
+test-fuzz: deps
+	@scripts/install-deps.sh fuzz
+	$(MAKE) $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
+	FUZZ_PARALLEL=$(JOBS) scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 # compile_commands.json is written when build/ is configured: nothing needs compiling first
 lint: $(BUILD)/CMakeCache.txt
 	@scripts/install-deps.sh lint
@@ -59,4 +76,4 @@ bench: build
 	scripts/bench-renderer.sh
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

@@ -2,6 +2,7 @@
 
 #include <keyray/core/color.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 #include <keyray/io/atomic_file.hpp>
 
 #include <OpenImageIO/filesystem.h>
@@ -17,6 +18,7 @@ namespace keyray::io {
 namespace fs = std::filesystem;
 
 void createParentFolder(const std::string& path) {
+    checkWrite(path);
     const fs::path folder = fs::path(path).parent_path();
     if (folder.empty()) return;
     std::error_code ec;
@@ -64,7 +66,13 @@ bool pngLacksItsEnd(const std::string& path, std::size_t size) {
 
 }  // namespace
 
+bool isTruncatedPng(const std::string& path) {
+    struct stat info {};
+    return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode) && pngLacksItsEnd(path, std::size_t(info.st_size));
+}
+
 ExistingImage inspectImage(const std::string& path, const std::string& attribute, bool decode) {
+    checkRead(path);
     ExistingImage result;
     struct stat info {};
     if (::lstat(path.c_str(), &info) != 0) return result;  // Missing

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -51,6 +53,10 @@ std::vector<int> parseFrameSelection(const std::string& text) {
         if (last < first) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' ends before it starts");
         if (step < 1) throw Error(ErrorKind::Usage, "--frames: the step in '" + part + "' must be at least 1");
         if (last - first > 10'000'000) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' is too long");
+        // The whole selection, before it is made: "1-6000130" took over 10 s to fill and sort under the
+        // sanitizers (fuzz_frames), and a million frames is 11 hours of video at 24 fps
+        if (double(frames.size()) + double(last - first) / double(step) >= 1'000'000)
+            throw Error(ErrorKind::Usage, "--frames: more than 1000000 frames selected");
         for (std::int64_t f = first; f <= last; f += step) frames.push_back(int(f));
     }
     if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no frames selected");
@@ -118,7 +124,14 @@ std::map<int, std::string> listSequence(const std::string& spec) {
         if (filename[0] == '.') continue;  // keyray's temporary files
         std::smatch m;
         const std::string subject = folderGiven ? entry.path().stem().string() : filename;
-        if (std::regex_match(subject, m, name)) frames[std::stoi(m[1])] = entry.path().string();
+        if (!std::regex_match(subject, m, name)) continue;
+        // A number past the int range is refused by name (std::stoi threw out_of_range: "internal error: stoi")
+        long long number = 0;
+        const std::string digits = m[1];
+        const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), number);
+        if (error != std::errc() || end != digits.data() + digits.size() || number < INT_MIN || number > INT_MAX)
+            throw Error(ErrorKind::Data, entry.path().string() + ": the frame number " + digits + " is out of range (at most " + std::to_string(INT_MAX) + ")");
+        frames[int(number)] = entry.path().string();
     }
     return frames;
 }

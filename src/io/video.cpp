@@ -1,6 +1,7 @@
 #include <keyray/io/video.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
@@ -8,11 +9,16 @@
 #include <OpenImageIO/imageio.h>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <optional>
+#include <thread>
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
@@ -184,7 +190,31 @@ std::string findProgram(const std::string& program) {
     return "";
 }
 
-int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors) {
+/// Waits for the child \p pid. With \p stoppable (a StopOnSignals guard lives) and a SIGINT or SIGTERM
+/// come, the child gets SIGTERM (then SIGKILL after 5 s): it must not go on writing after keyray has
+/// stopped. Without, a signal recorded by an earlier guard is no reason to stop.
+void waitFor(pid_t pid, int& status, bool stoppable) {
+    using namespace std::chrono_literals;
+    const auto poll = 20ms;
+    std::optional<std::chrono::steady_clock::time_point> stopped;
+    for (;;) {
+        const pid_t done = waitpid(pid, &status, WNOHANG);
+        if (done == pid || (done < 0 && errno != EINTR)) return;
+        if (stoppable && stopSignal() && !stopped) {
+            ::kill(pid, SIGTERM);
+            stopped = std::chrono::steady_clock::now();
+        } else if (stopped && std::chrono::steady_clock::now() - *stopped > 5s) {
+            ::kill(pid, SIGKILL);
+        }
+        std::this_thread::sleep_for(poll);
+    }
+}
+
+namespace {
+
+/// runProgram, and with \p stoppable a SIGINT or SIGTERM (while a StopOnSignals guard lives) stops the program
+int spawnAndWait(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors,
+                 bool stoppable) {
     std::vector<char*> argv;
     argv.push_back(const_cast<char*>(program.c_str()));
     for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
@@ -200,11 +230,17 @@ int runProgram(const std::string& program, const std::vector<std::string>& argum
     const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     int status = 0;
-    if (spawned == 0) waitpid(pid, &status, 0);
+    if (spawned == 0) waitFor(pid, status, stoppable);
     output = readWholeFile(outName);
     errors = readWholeFile(errName);
     if (spawned != 0) return 127;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& output, std::string& errors) {
+    return spawnAndWait(program, arguments, output, errors, false);
 }
 
 int runProgram(const std::string& program, const std::vector<std::string>& arguments, std::string& errors) {
@@ -278,8 +314,22 @@ VideoResult encodeFrames(const std::string& label, int first, int last, const st
     std::vector<std::string> args = ffmpegArguments(naming.ffmpegPattern(), first, count, temporary, options);
     args.insert(args.begin() + 4, {"-progress", report});
     std::string errors;
-    const int status = runProgram(ffmpeg, args, errors);
+    int status = 0;
+    int signal = 0;
+    {
+        // A SIGINT or SIGTERM stops ffmpeg too; its unfinished video and our folder are removed below
+        const StopOnSignals stopGuard;
+        std::string printed;
+        status = spawnAndWait(ffmpeg, args, printed, errors, true);
+        signal = stopSignal();
+    }
     std::error_code ec;
+    if (signal) {
+        fs::remove(temporary, ec);
+        VideoResult stopped{first, 0};
+        stopped.stoppedBySignal = signal;
+        return stopped;
+    }
     if (status != 0) {
         fs::remove(temporary, ec);
         throw Error(ErrorKind::Io, output + ": ffmpeg failed (exit " + std::to_string(status) + "): " + errors.substr(0, errors.find('\n')));

@@ -1,6 +1,7 @@
 #include <keyray/scene/gltf_import.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
 
 #include <tiny_gltf.h>
 
@@ -13,6 +14,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <map>
 
 namespace keyray::scene {
@@ -21,6 +25,12 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::Data, path + ": " + what); }
+
+/// The buffer of a view, checked (a view naming a missing buffer was read past the list: found by fuzz_gltf)
+const tinygltf::Buffer& bufferOf(const std::string& path, const tinygltf::Model& m, const tinygltf::BufferView& view) {
+    if (view.buffer < 0 || std::size_t(view.buffer) >= m.buffers.size()) fail(path, "a buffer view names buffer " + std::to_string(view.buffer) + ", which does not exist");
+    return m.buffers[std::size_t(view.buffer)];
+}
 
 /// Reads accessor \p index as floats: count x components. Checks bounds and finiteness.
 std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m, int index, int components) {
@@ -31,7 +41,7 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
         fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
     if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
     const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
-    const tinygltf::Buffer& buffer = m.buffers[std::size_t(view.buffer)];
+    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
     const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
     const std::size_t start = view.byteOffset + a.byteOffset;
     if (a.count > 0 && start + stride * (a.count - 1) + std::size_t(components) * 4 > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
@@ -59,7 +69,7 @@ std::vector<float> readNormalized(const std::string& path, const tinygltf::Model
         fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
     if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
     const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
-    const tinygltf::Buffer& buffer = m.buffers.at(std::size_t(view.buffer));
+    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
     const std::size_t element = std::size_t(components * size), stride = view.byteStride ? view.byteStride : element;
     const std::size_t start = view.byteOffset + a.byteOffset;
     if (a.count > 0 && start + stride * (a.count - 1) + element > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
@@ -146,10 +156,8 @@ std::optional<TextureRef> textureOf(const std::string& path, const tinygltf::Mod
     if (ref.texCoord < 0 || ref.texCoord > 1) fail(path, what + ": texCoord " + std::to_string(info.texCoord) + " (only sets 0 and 1 are read)");
     const std::string imageName = "image " + std::to_string(texture.source);
     if (!image.uri.empty()) {
-        ref.path = resolveModelTexture(path, image.uri);
+        ref.path = resolveModelTexture(path, image.uri, imageName);
         ref.where = path + ": " + imageName + " '" + image.uri + "'";
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(ref.path, ec)) throw Error(ErrorKind::MissingInput, ref.where + ": no such file");
     } else {
         const auto found = embedded.bytes.find(texture.source);
         if (found == embedded.bytes.end()) fail(path, imageName + " has no data");
@@ -212,9 +220,12 @@ MaterialTextures gltfTextures(const std::string& path, const tinygltf::Model& mo
 }
 
 std::vector<unsigned> readIndices(const std::string& path, const tinygltf::Model& m, int index) {
-    const tinygltf::Accessor& a = m.accessors.at(std::size_t(index));
-    const tinygltf::BufferView& view = m.bufferViews.at(std::size_t(a.bufferView));
-    const tinygltf::Buffer& buffer = m.buffers.at(std::size_t(view.buffer));
+    // Every index checked (std::vector::at threw std::out_of_range: an internal error, not a message)
+    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
+    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
     const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 4;
     if (size == 4 && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) fail(path, "accessor " + std::to_string(index) + ": indices must be unsigned integers");
     const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(size), start = view.byteOffset + a.byteOffset;
@@ -325,19 +336,80 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
     }
 }
 
+/// The files a glTF file refers to (buffers, images), each resolved by resolveModelReference: inside the
+/// model's folder tree, or the first refusal is kept (tinygltf's callbacks cannot throw through it)
+struct ContainedFiles {
+    std::string model;
+    std::optional<Error> error;
+};
+
+/// tinygltf joins the model's folder and the URI: the URI again, for messages
+std::string referenceOf(const ContainedFiles& files, const std::string& joined) {
+    const std::string folder = fs::path(files.model).parent_path().string();
+    return !folder.empty() && joined.rfind(folder + "/", 0) == 0 ? joined.substr(folder.size() + 1) : joined;
+}
+
+tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
+    tinygltf::FsCallbacks callbacks{};
+    callbacks.user_data = &files;
+    callbacks.ExpandFilePath = [](const std::string& path, void*) { return path; };
+    callbacks.FileExists = [](const std::string& path, void* data) {
+        auto& state = *static_cast<ContainedFiles*>(data);
+        if (state.error) return false;
+        try {
+            resolveModelReference(state.model, referenceOf(state, path), "file");
+            return true;
+        } catch (const Error& e) {
+            state.error = e;
+            return false;
+        }
+    };
+    callbacks.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* err, const std::string& path, void* data) {
+        auto& state = *static_cast<ContainedFiles*>(data);
+        try {
+            const bool model = path == state.model;
+            const std::string file = model ? path : resolveModelReference(state.model, referenceOf(state, path), "file");
+            std::ifstream in(file, std::ios::binary);
+            out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+            if (in.bad()) throw Error(ErrorKind::Io, file + ": read error");
+            return true;
+        } catch (const Error& e) {
+            if (!state.error) state.error = e;
+            if (err) *err = e.what();
+            return false;
+        }
+    };
+    callbacks.WriteWholeFile = [](std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+        if (err) *err = "keyray writes no glTF files";
+        return false;
+    };
+    return callbacks;
+}
+
 }  // namespace
 
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file");
+    requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
     EmbeddedImages embedded;
     reader.SetImageLoader(keepEmbeddedImage, &embedded);  // images are decoded by the texture system, not here
+    ContainedFiles files{path, std::nullopt};
+    reader.SetFsCallbacks(containedFileSystem(files));
     std::string err, warn;
     const bool binary = fs::path(path).extension() == ".glb";
-    if (!(binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path)))
-        fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
+    // tinygltf reads an empty .glb with vector::at (std::out_of_range, found by fuzz_gltf): refused first,
+    // and whatever else it throws is an answer about the file
+    std::error_code ec;
+    if (fs::file_size(path, ec) == 0 && !ec) fail(path, "is empty (0 bytes)");
+    bool loaded = false;
+    try {
+        loaded = binary ? reader.LoadBinaryFromFile(&model, &err, &warn, path) : reader.LoadASCIIFromFile(&model, &err, &warn, path);
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot be read as glTF: ") + e.what());
+    }
+    if (files.error) throw *files.error;  // a buffer or image outside the model's folder, missing or unreadable
+    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
 
     std::vector<ObjectDesc> objects;
     std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects
@@ -360,9 +432,15 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             if (node.rotation.size() == 4) r = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
             if (node.scale.size() == 3) s = glm::dvec3(node.scale[0], node.scale[1], node.scale[2]);
         }
-        o.position = Vec3Channel(t);
-        o.orientation = QuatChannel(r);
-        o.scale = Vec3Channel(s);
+        // A rotation of length 0 (or a matrix that does not decompose) made QuatChannel throw its own
+        // error through the import (found by fuzz_gltf): the node is named instead
+        try {
+            o.position = Vec3Channel(t);
+            o.orientation = QuatChannel(r);
+            o.scale = Vec3Channel(s);
+        } catch (const anim::ChannelError& e) {
+            fail(path, "node " + std::to_string(n) + ": " + e.what());
+        }
         objectOfNode[int(n)] = firstIndex + int(objects.size());
         objects.push_back(o);
         if (node.mesh < 0) continue;

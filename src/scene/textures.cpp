@@ -1,10 +1,10 @@
 #include <keyray/scene/textures.hpp>
 
-#include <filesystem>
+#include <keyray/core/paths.hpp>
 
 namespace keyray::scene {
 
-std::string resolveModelTexture(const std::string& modelPath, const std::string& uri) {
+std::string resolveModelTexture(const std::string& modelPath, const std::string& uri, const std::string& what) {
     // A URI's percent-escapes ("my%20wood.png") name the file's own characters
     std::string name;
     for (std::size_t i = 0; i < uri.size(); ++i) {
@@ -16,9 +16,8 @@ std::string resolveModelTexture(const std::string& modelPath, const std::string&
             name += uri[i];
         }
     }
-    const std::filesystem::path p(name);
-    if (p.is_absolute()) return p.lexically_normal().string();
-    return (std::filesystem::path(modelPath).parent_path() / p).lexically_normal().string();
+    // Inside the model's folder tree, as every file a model refers to (docs/SECURITY.md)
+    return resolveModelReference(modelPath, name, what);
 }
 
 }  // namespace keyray::scene

@@ -302,7 +302,7 @@ TEST(EnvironmentMapFurnace, WhiteDiffuseSphereInAConstantMapRendersTheConstant) 
     for (int y = 0; y < 17; ++y)
         for (int x = 0; x < 17; ++x) {
             const Pixel& p = film.at(x, y);
-            const glm::dvec3 l = glm::dvec3(p.radiance / p.samples);
+            const glm::dvec3 l = glm::dvec3(p.meanRadiance());
             if (p.coverage == p.samples) {
                 sphereMean += l;
                 ++onSphere;
@@ -484,7 +484,7 @@ TEST(SkyFurnace, AWhiteFloorUnderTheSkyReflectsItsIrradiance) {
         const Film film = renderer.render(1, stats);
         glm::dvec3 mean(0);
         for (int y = 0; y < 9; ++y)
-            for (int x = 0; x < 9; ++x) mean += glm::dvec3(film.at(x, y).radiance / film.at(x, y).samples) / 81.0;
+            for (int x = 0; x < 9; ++x) mean += glm::dvec3(film.at(x, y).meanRadiance()) / 81.0;
         const glm::vec3 expected = std::get<environments::Sky::State>(scene::evaluate(s, 1).environment).groundRadiance;
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean[k] / double(expected[k]), 1.0, 0.02) << "channel " << k << " sun " << sun.x << ", " << sun.y;
     }

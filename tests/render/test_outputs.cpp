@@ -62,7 +62,9 @@ struct Child {
     std::string err;
     int exitCode() const { return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status); }
 };
-Child runBinary(std::vector<std::string> args, rlim_t fileSizeLimit = 0, int signal = 0, int signalAfterMs = 0) {
+/// Runs keyray with \p args; with \p signal, sends it once \p signalAfterText has appeared on its
+/// standard error (a progress line: a fixed delay raced the start-up on a loaded machine).
+Child runBinary(std::vector<std::string> args, rlim_t fileSizeLimit = 0, int signal = 0, const std::string& signalAfterText = "") {
     args.insert(args.begin(), KEYRAY_BINARY);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -83,12 +85,16 @@ Child runBinary(std::vector<std::string> args, rlim_t fileSizeLimit = 0, int sig
         _exit(127);
     }
     close(pipeFds[1]);
-    if (signal) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(signalAfterMs));
-        kill(child, signal);
-    }
     Child result;
     char buffer[4096];
+    if (signal) {
+        while (result.err.find(signalAfterText) == std::string::npos) {
+            const ssize_t n = read(pipeFds[0], buffer, sizeof buffer);
+            if (n <= 0) break;
+            result.err.append(buffer, std::size_t(n));
+        }
+        kill(child, signal);
+    }
     for (ssize_t n; (n = read(pipeFds[0], buffer, sizeof buffer)) > 0;) result.err.append(buffer, std::size_t(n));
     close(pipeFds[0]);
     waitpid(child, &result.status, 0);
@@ -126,14 +132,16 @@ TEST(Outputs, SigtermWhileRenderingStopsWithoutATemporaryAndExits143) {
     const std::string scene = dir.write("s.yaml", kScene);
     const std::string pattern = dir.file("seq/f_####.png");
     // A slow frame (many tiles, each quick), so the signal arrives between tiles
-    const Child stopped = runBinary({"render", scene, "-o", pattern, "--resolution", "320x240", "--spp", "400", "--quiet"}, 0, SIGTERM, 700);
+    const std::vector<std::string> args{"render", scene, "-o", pattern, "--resolution", "320x240", "--spp", "400", "--frames", "1", "--progress", "openjd"};
+    const std::string started = "openjd_status: rendering frame 1 (1 of 1)\n";
+    const Child stopped = runBinary(args, 0, SIGTERM, started);
     ASSERT_EQ(stopped.exitCode(), 143) << stopped.err;
-    EXPECT_EQ(stopped.err, "keyray: stopped by SIGTERM while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
+    EXPECT_EQ(stopped.err, started + "keyray: stopped by SIGTERM while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
     EXPECT_TRUE(!fs::exists(dir.file("seq")) || names(dir.file("seq")).empty());
 
-    const Child interrupted = runBinary({"render", scene, "-o", pattern, "--resolution", "320x240", "--spp", "400", "--quiet"}, 0, SIGINT, 700);
+    const Child interrupted = runBinary(args, 0, SIGINT, started);
     EXPECT_EQ(interrupted.exitCode(), 130) << interrupted.err;
-    EXPECT_EQ(interrupted.err, "keyray: stopped by SIGINT while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
+    EXPECT_EQ(interrupted.err, started + "keyray: stopped by SIGINT while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
 }
 
 TEST(Outputs, SigtermWhileAFrameIsWrittenFinishesThatFrameAndLeavesNoTemporary) {

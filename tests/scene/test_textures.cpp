@@ -148,7 +148,7 @@ TEST(Textures, ObjMissingMapKdAndBadTextureIndexAreErrors) {
         FAIL() << "no error";
     } catch (const Error& e) {
         EXPECT_EQ(e.kind(), ErrorKind::MissingInput);
-        EXPECT_EQ(std::string(e.what()), obj + ": material 'painted' map_Kd gone.png: no such file");
+        EXPECT_EQ(std::string(e.what()), obj + ": material 'painted' map_Kd 'gone.png': no such file");
     }
     const std::string bad = dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nf 1/1 2/2 3/1\n");
     try {
@@ -288,9 +288,21 @@ TEST(Textures, GltfDataUriImagesTransformsSamplersAndSecondUvSets) {
 }
 
 TEST(Textures, ModelTexturePathsResolveAgainstTheModelsFolderWithEscapesDecoded) {
-    EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "tex/red%20paint.png"), "/m/models/tex/red paint.png");
-    EXPECT_EQ(resolveModelTexture("/m/models/car.gltf", "../shared/a.png"), "/m/shared/a.png");
-    EXPECT_EQ(resolveModelTexture("car.obj", "a.png"), "a.png");
+    Folder dir;
+    fs::create_directories(dir.path / "models/tex");
+    fs::create_directories(dir.path / "shared");
+    dir.write("models/tex/red paint.png", "not read here");
+    dir.write("shared/a.png", "not read here");
+    const std::string model = (dir.path / "models/car.gltf").string();
+    EXPECT_EQ(fs::path(resolveModelTexture(model, "tex/red%20paint.png", "image 0")), fs::canonical(dir.path / "models/tex/red paint.png"));
+    // A texture outside the model's folder tree is refused, as every file a model refers to
+    try {
+        resolveModelTexture(model, "../shared/a.png", "image 1");
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.kind(), ErrorKind::Data);
+        EXPECT_NE(std::string(e.what()).find("image 1 '../shared/a.png' is outside the model's folder"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ enum ExitCode : int {
     kExitCannotCreate = 73,   ///< an output file cannot be created
     kExitIoError = 74,        ///< reading or writing failed part-way
     kExitStoppedToResume = 75,  ///< stopped by SIGUSR1 after a whole frame: run again (requeue) to finish
+    kExitNoPermission = 77,   ///< a read or write outside the confinement folder (--confine)
 };
 
 /// Runs the keyray command line. Normal output goes to \p out, diagnostics to \p err.

@@ -96,7 +96,9 @@ struct MaterialTextures {
 };
 
 /// The one rule for where a model's texture files are: relative to the model's folder, as the model's
-/// own text gives them (a URI's percent-escapes decoded). Returns the resolved path.
-std::string resolveModelTexture(const std::string& modelPath, const std::string& uri);
+/// own text gives them (a URI's percent-escapes decoded), and inside that folder's tree like every file
+/// a model refers to (resolveModelReference: 65 when it leaves it, 66 when it is missing, naming \p what
+/// and the reference). Returns the resolved path.
+std::string resolveModelTexture(const std::string& modelPath, const std::string& uri, const std::string& what);
 
 }  // namespace keyray::scene
