@@ -67,7 +67,7 @@ wait_state() {
     fail "job $1 is $state after $(($3 - deadline + SECONDS)) s, not $2"
     return 1
 }
-# No keyray temporary file (.NAME.tmpPID-RANDOM.EXT) in folder $1
+# No keyray temporary file (.NAME.tmpPID-hHOST-RANDOM.EXT) in folder $1
 no_temporaries() {
     local found
     found=$(find "$1" -maxdepth 1 -name '.*' -type f)

@@ -4,6 +4,7 @@
 #include <keyray/core/paths.hpp>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -40,6 +41,21 @@ std::string randomHex() {
     return text;
 }
 
+/// This machine's tag in temporary names: 8 hex digits of an FNV-1a hash of its host name. On a shared
+/// (NFS) folder a process ID means something only on the machine that wrote it.
+const std::string& hostTag() {
+    static const std::string tag = [] {
+        char name[256] = {};
+        if (::gethostname(name, sizeof name - 1) != 0) name[0] = '\0';
+        std::uint32_t hash = 2166136261u;
+        for (const char* c = name; *c; ++c) hash = (hash ^ std::uint8_t(*c)) * 16777619u;
+        char text[9];
+        std::snprintf(text, sizeof text, "%08x", unsigned(hash));
+        return std::string(text);
+    }();
+    return tag;
+}
+
 /// Closes a descriptor and removes the temporary file unless released: every error path cleans up.
 class Temporary {
 public:
@@ -73,7 +89,7 @@ private:
 
 std::string temporaryPath(const std::string& path) {
     const fs::path target(path);
-    return (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + "-" + randomHex() +
+    return (target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(getpid()) + "-h" + hostTag() + "-" + randomHex() +
                                     target.extension().string()))
         .string();
 }
@@ -137,10 +153,11 @@ std::vector<std::string> removeStaleTemporaries(const std::string& pattern, doub
     std::size_t begin = end - 1;
     while (begin > 0 && stem[begin - 1] == '#') --begin;
     auto escape = [](const std::string& s) { return std::regex_replace(s, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"); };
-    // The frame number, then ".tmp" PID "-" and the random part (hex; keyray 0.1's temporaries had a
-    // decimal counter there, which this matches too)
-    const std::regex name("^\\." + escape(stem.substr(0, begin)) + "-?[0-9]+" + escape(stem.substr(end)) + "\\.tmp([0-9]{1,9})-[0-9a-f]{1,32}" +
-                          escape(extension) + "$");
+    // The frame number, then ".tmp" PID, "-h" and the writer's host tag, "-" and the random part (hex;
+    // earlier temporaries had no host tag, and keyray 0.1's a decimal counter for the random part:
+    // both are matched too)
+    const std::regex name("^\\." + escape(stem.substr(0, begin)) + "-?[0-9]+" + escape(stem.substr(end)) +
+                          "\\.tmp([0-9]{1,9})(?:-h([0-9a-f]{8}))?-[0-9a-f]{1,32}" + escape(extension) + "$");
     const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
 
     std::vector<std::string> removed;
@@ -152,8 +169,11 @@ std::vector<std::string> removeStaleTemporaries(const std::string& pattern, doub
         if (!std::regex_match(filename, m, name)) continue;
         struct stat info {};
         if (::lstat(it->path().c_str(), &info) != 0 || !S_ISREG(info.st_mode)) continue;
+        // The process is asked after only on the machine that made the file: another machine's
+        // temporary in a shared folder is stale by age alone
+        const bool here = !m[2].matched || m[2].str() == hostTag();
         const pid_t pid = pid_t(std::stol(m[1]));
-        const bool gone = ::kill(pid, 0) != 0 && errno == ESRCH;
+        const bool gone = here && ::kill(pid, 0) != 0 && errno == ESRCH;
         const bool old = std::difftime(std::time(nullptr), info.st_mtime) > minimumAgeSeconds;
         if ((gone || old) && ::unlink(it->path().c_str()) == 0) removed.push_back(it->path().string());
     }

@@ -132,20 +132,29 @@ TEST(AtomicFile, RemovesOnlyStaleTemporariesOfThePattern) {
     const std::string oldLive = ".f_0002.tmp" + live + "-0123456789abcdef.png";  // a live PID, but two minutes old
     const std::string running = ".f_0003.tmp" + live + "-0123456789abcdef.png";  // a concurrent run's: kept
     const std::string older = ".f_0004.tmp" + dead + "-7.png";                   // keyray 0.1's counter naming
-    for (const std::string& name : {killed, oldLive, running, older, std::string(".g_0001.tmp") + dead + "-01.png",
+    // The same dead PID in a name made on another machine (a shared folder): its process may be alive
+    // there, so only age makes it stale
+    const std::string elsewhere = ".f_0006.tmp" + dead + "-h00000000-0123456789abcdef.png";
+    const std::string elsewhereOld = ".f_0007.tmp" + dead + "-h00000000-0123456789abcdef.png";
+    // The same, made here: the tag of this machine, read from a temporary name made now
+    const std::string ownName = fs::path(temporaryPath(dir.file("f_0008.png"))).filename().string();
+    const std::string hereDead = ".f_0008.tmp" + dead + ownName.substr(ownName.find("-h"), 10) + "-0123456789abcdef.png";
+    for (const std::string& name : {killed, oldLive, running, older, elsewhere, elsewhereOld, hereDead, std::string(".g_0001.tmp") + dead + "-01.png",
                                     ".f_0001.tmp" + dead + "-01.exr", std::string(".f_0001.notes"), std::string("f_0001.png")})
         dir.write(name, "partial");
     const time_t twoMinutesAgo = time(nullptr) - 120;
     const utimbuf times{twoMinutesAgo, twoMinutesAgo};
     utime(dir.file(oldLive).c_str(), &times);
+    utime(dir.file(elsewhereOld).c_str(), &times);
     fs::create_symlink(dir.file("f_0001.png"), dir.file(".f_0005.tmp" + dead + "-01.png"));  // not a regular file: kept
 
     std::vector<std::string> removed = removeStaleTemporaries(dir.file("f_####.png"));
     std::sort(removed.begin(), removed.end());
-    std::vector<std::string> expected{dir.file(killed), dir.file(oldLive), dir.file(older)};
+    std::vector<std::string> expected{dir.file(killed), dir.file(oldLive), dir.file(older), dir.file(elsewhereOld), dir.file(hereDead)};
     std::sort(expected.begin(), expected.end());
     EXPECT_EQ(removed, expected);
     EXPECT_TRUE(fs::exists(dir.file(running)));
+    EXPECT_TRUE(fs::exists(dir.file(elsewhere)));
     EXPECT_TRUE(fs::exists(dir.file(".g_0001.tmp" + dead + "-01.png")));
     EXPECT_TRUE(fs::exists(dir.file(".f_0001.tmp" + dead + "-01.exr")));
     EXPECT_TRUE(fs::exists(dir.file(".f_0001.notes")));
