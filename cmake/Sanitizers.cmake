@@ -63,7 +63,10 @@ if(KEYRAY_SANITIZERS)
     string(APPEND script "if(NOT DEFINED ENV{${variable}})\n  set(ENV{${variable}} \"${value}\")\nendif()\n")
   endmacro()
   if("address" IN_LIST KEYRAY_SANITIZERS)
-    keyray_default_env(ASAN_OPTIONS "detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1")
+    # new_delete_type_mismatch=0: OpenImageIO 2.4's own TextureSystem::destroy deletes its 184-byte
+    # implementation through the 1-byte base class (a sized delete of the wrong type, inside the
+    # library, reported at every renderer with textures' end); keyray's code has no such delete
+    keyray_default_env(ASAN_OPTIONS "detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1:new_delete_type_mismatch=0")
   endif()
   if("undefined" IN_LIST KEYRAY_SANITIZERS)
     keyray_default_env(UBSAN_OPTIONS "print_stacktrace=1:halt_on_error=1:abort_on_error=1")
