@@ -71,7 +71,8 @@ TextureSystem::TextureSystem(double cacheMegabytes) : impl_(std::make_unique<Imp
     ts.attribute("unassociatedalpha", 1);
 }
 
-TextureSystem::~TextureSystem() { OIIO::TextureSystem::destroy(impl_->system); }
+// The texture system's own (private) image cache goes with it: without teardown it leaks (LeakSanitizer)
+TextureSystem::~TextureSystem() { OIIO::TextureSystem::destroy(impl_->system, true); }
 
 TextureSystem::Handle TextureSystem::file(const std::string& path, const std::string& where) {
     std::error_code ec;
