@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -214,7 +215,18 @@ SceneTextures::SceneTextures(const scene::SceneDesc& scene, bool enabled, double
             if (slot < 0)
                 throw Error(ErrorKind::Data, param.texture.where + ": a " + std::string(scene::kindName(object.material.kind)) + " material's '" +
                                                  param.param + "' takes no texture");
-            objects_[i].push_back({slot, open(param.texture), param.texture});
+            Binding binding{slot, open(param.texture), param.texture};
+            // One lookup gives every channel: a binding that reads the same texels as an earlier one uses its value
+            for (std::size_t j = 0; j < std::min(objects_[i].size(), kRememberedLookups); ++j) {
+                const Binding& earlier = objects_[i][j];
+                scene::TextureRef sameChannel = binding.ref;
+                sameChannel.channel = earlier.ref.channel;
+                if (earlier.handle == binding.handle && earlier.ref == sameChannel) {
+                    binding.sameLookupAs = int(j);
+                    break;
+                }
+            }
+            objects_[i].push_back(binding);
         }
         if (const auto& map = object.material.textures.normalMap) normalMaps_[i] = {{-1, open(map->texture), map->texture}, map->scale};
         const scene::Alpha& alpha = object.material.textures.alpha;
@@ -234,6 +246,12 @@ bool SceneTextures::present(int object, const glm::vec2 uv[2], float u) const {
     float alpha = a.factor;
     if (a.texture) alpha *= lookupTexture(*system_, a.texture->handle, a.texture->ref, uv[a.texture->ref.texCoord], {})[a.texture->ref.channel];
     return a.mode == scene::AlphaMode::Mask ? alpha >= a.cutoff : u < alpha;
+}
+
+std::size_t SceneTextures::lookupsPerShading(int object) const {
+    const std::vector<Binding>& bindings = objects_[std::size_t(object)];
+    return std::size_t(std::count_if(bindings.begin(), bindings.end(), [](const Binding& b) { return b.sameLookupAs < 0; })) +
+           (normalMaps_[std::size_t(object)] ? 1 : 0);
 }
 
 bool SceneTextures::textured(int object) const {
@@ -257,8 +275,12 @@ void SceneTextures::apply(int object, SurfaceHit& hit, const UvDerivatives& d, s
     std::visit(
         [&](auto& state) {
             using K = materials::MaterialKinds::KindOf<std::decay_t<decltype(state)>>;
-            for (const Binding& b : bindings) {
-                const glm::vec4 value = lookupTexture(*system_, b.handle, b.ref, hit.uv[b.ref.texCoord], d);
+            std::array<glm::vec4, kRememberedLookups> looked;
+            for (std::size_t i = 0; i < bindings.size(); ++i) {
+                const Binding& b = bindings[i];
+                const glm::vec4 value =
+                    b.sameLookupAs >= 0 ? looked[std::size_t(b.sameLookupAs)] : lookupTexture(*system_, b.handle, b.ref, hit.uv[b.ref.texCoord], d);
+                if (i < kRememberedLookups) looked[i] = value;
                 scaleSlot<K>(state, b.slot, value, b.ref.channel);
             }
             if (colors) scaleSlot<K>(state, 0, hit.color, 0);

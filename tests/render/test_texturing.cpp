@@ -322,6 +322,19 @@ TEST(Texturing, LookupsDecodeSrgbAndApplyTheTransform) {
     EXPECT_NEAR(t.g, 2.0f / 8, 1.0f / 255);
 }
 
+TEST(Texturing, MetallicAndRoughnessOfOneImageAreOneLookup) {
+    // The helmet's glTF material: base colour, metallic (blue) and roughness (green) of one image,
+    // emission, and a normal map: four lookups at a shading point, not five
+    const scene::SceneDesc scene = scene::loadScene(std::string(KEYRAY_SOURCE_DIR) + "/scenes/helmet.yaml");
+    const SceneTextures textures(scene, true, 16);
+    int helmet = -1;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+        if (scene.objects[i].material.textures.params.size() == 4) helmet = int(i);
+    ASSERT_GE(helmet, 0);
+    EXPECT_EQ(textures.lookupsPerShading(helmet), 4u);
+    EXPECT_EQ(SceneTextures(scene, false, 16).lookupsPerShading(helmet), 0u);
+}
+
 TEST(Texturing, ATexturedPlaneRendersItsImageAndIsTheSameOnOneThreadAndTwo) {
     TempFolder dir("texturing-render");
     // Left half red, right half blue, in sRGB: the plane seen from above shows them on its two sides

@@ -73,6 +73,9 @@ public:
     SceneTextures(const scene::SceneDesc& scene, bool enabled, double cacheMegabytes);
     ~SceneTextures();
 
+    /// The texture lookups apply() makes for object \p object (one per image read alike, whatever the
+    /// channels used: glTF's metallic and roughness are one), its normal map included.
+    std::size_t lookupsPerShading(int object) const;
     /// Whether object \p object has textures or vertex colours to apply.
     bool textured(int object) const;
     /// Multiplies the textured parameters of \p material (object \p object's State at this frame) by
@@ -107,7 +110,12 @@ private:
         int slot;  ///< index into the kind's textureSlots()
         io::TextureSystem::Handle handle;
         scene::TextureRef ref;
+        /// An earlier binding of the object whose lookup is this one's (the same image, UV set, transform,
+        /// wrap and colour space: glTF's metallic and roughness are two channels of one image), or -1
+        int sameLookupAs = -1;
     };
+    /// Bindings of one object whose lookups are remembered for the next ones (more: looked up each)
+    static constexpr std::size_t kRememberedLookups = 8;
     std::unique_ptr<io::TextureSystem> system_;
     std::vector<std::vector<Binding>> objects_;  // per object
     std::vector<std::optional<std::pair<Binding, double>>> normalMaps_;  // per object: the map and its scale
