@@ -51,6 +51,7 @@ add_library(keyray_core STATIC
   src/core/text.cpp
   src/core/signals.cpp
   src/core/paths.cpp
+  src/core/limits.cpp
 )
 target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)

@@ -3,10 +3,13 @@
 #include "commands.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/limits.hpp>
 #include <keyray/core/paths.hpp>
+#include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/core/version.hpp>
 
+#include <csignal>
 #include <exception>
 #include <filesystem>
 #include <ostream>
@@ -45,6 +48,11 @@ void confineTo(const std::string& folder, const CLI::App& command) {
 }  // namespace
 
 int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+    // First thing, before the scene is read: a SIGINT, SIGTERM or SIGUSR1 that comes while a large
+    // scene or model loads is recorded (the render stops before its first frame, 130/143/75) instead
+    // of killing keyray by the signal
+    const StopOnSignals signalGuard;
+    setResourceLimits({});
     CLI::App app{"keyray: an offline renderer for key-framed animation"};
     app.name("keyray");
     app.set_version_flag("--version", std::string("keyray ") + KEYRAY_VERSION);
@@ -55,6 +63,14 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                    "(docs/SECURITY.md). The command line's own -o may point elsewhere")
         ->option_text("DIR")
         ->envname("KEYRAY_CONFINE");
+    ResourceLimits limits;
+    app.add_option("--max-resolution", limits.maxResolution,
+                   "Refuse a frame or image with more pixels than this on a side, before it is allocated (default 32768)")
+        ->option_text("PIXELS")
+        ->check(CLI::Range(1, 1 << 20));
+    app.add_option("--max-depth", limits.maxNesting, "Refuse a scene file nested deeper than this many levels (default 128)")
+        ->option_text("LEVELS")
+        ->check(CLI::Range(1, 400));
 
     const std::vector<Command> commands{
         addRender(app),
@@ -98,11 +114,19 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         return kExitUsage;
     }
 
+    setResourceLimits(limits);
     for (const Command& command : commands) {
         if (!command.app->parsed()) continue;
         try {
             confineTo(confine, *command.app);
-            return command.action(out, err);
+            const int code = command.action(out, err);
+            // A command that does not stop on signals itself (validate, eval, ...) ends as the signal's
+            // default action would have ended it, once it is done
+            if (const int signal = stopSignal(); signal != 0 && code != 128 + signal) {
+                err << "keyray: stopped by " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << "\n";
+                return 128 + signal;
+            }
+            return code;
         } catch (const Error& e) {
             // Escaped: names and values from a file never reach the terminal as raw bytes or escape sequences
             err << escapeControl(e.what(), true) << '\n';

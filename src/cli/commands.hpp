@@ -30,6 +30,7 @@ struct RenderOptions {
     double scale = 1;
     std::int64_t seed = -1;
     double maxMemoryGiB = 0;  ///< --max-memory: the most a frame's film may take; 0: the machine's memory
+    double maxTimeHours = 168;  ///< --max-time: the most CPU time the task's samples may take, estimated (7 days)
     /// overwrite: render every frame; skipExisting: a regular file at a frame's path is enough to skip
     /// it; neither: skip a frame only when its file's provenance is the frame that would be rendered now
     bool overwrite = false, skipExisting = false, quiet = false, stats = false, aovs = false, fixedNoise = false;
@@ -47,7 +48,7 @@ struct RenderOptions {
 struct Resolution {
     int width, height;
 };
-/// Parses --resolution WIDTHxHEIGHT (1 to 32768 each). Throws keyray::Error (Usage).
+/// Parses --resolution WIDTHxHEIGHT (1 to --max-resolution each). Throws keyray::Error (Usage).
 Resolution parseResolution(const std::string& text);
 
 /// The exit code of an error of kind \p kind (the README's table).

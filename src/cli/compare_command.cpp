@@ -4,6 +4,7 @@
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/limits.hpp>
 #include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/io/compare.hpp>
@@ -28,9 +29,6 @@
 
 namespace keyray::cli {
 namespace {
-
-/// The largest image side compare reads: the largest frame keyray renders
-constexpr int kLargestSide = 32768;
 
 namespace fs = std::filesystem;
 
@@ -189,10 +187,12 @@ Command addCompare(CLI::App& app) {
                         // 100000x100000 asked for 120 GB)
                         if (auto input = OIIO::ImageInput::open(path)) {
                             const OIIO::ImageSpec& spec = input->spec();
-                            if (spec.width > kLargestSide || spec.height > kLargestSide || spec.depth > 1) {
+                            // The largest image side compare reads: the largest frame keyray renders
+                            const int largest = resourceLimits().maxResolution;
+                            if (spec.width > largest || spec.height > largest || spec.depth > 1) {
                                 r.verdict = io::Verdict::Fail;
                                 r.problem = path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                                            " is larger than keyray compares (" + std::to_string(kLargestSide) + " pixels a side)";
+                                            " is larger than keyray compares (" + std::to_string(largest) + " pixels a side, --max-resolution)";
                                 return;
                             }
                         }

@@ -59,6 +59,10 @@ std::string describe(const std::string& field, const std::string& value) {
 
 std::string sceneContentHash(const scene::SceneDesc& scene) {
     if (scene.sourcePath.empty()) return "unsaved";
+    // Only a regular file can be read again: a scene read from a pipe (`render <(make-scene)`, a FIFO)
+    // would block here for a writer that has gone
+    struct stat source {};
+    if (::stat(scene.sourcePath.c_str(), &source) != 0 || !S_ISREG(source.st_mode)) return "unsaved";
     Fnv1a hash;
     std::ifstream in(scene.sourcePath, std::ios::binary);
     if (!in) return "unsaved";  // parsed from text (a turntable): sourcePath is only its name

@@ -7,12 +7,14 @@
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
+#include <keyray/core/limits.hpp>
 #include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/io/atomic_file.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
 #include <keyray/render/renderer.hpp>
+#include <keyray/render/texturing.hpp>
 #include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
 
@@ -129,7 +131,12 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
     // process), the film (the accumulation buffer and the image written from it)
     const std::size_t before = residentBytes();
     const render::Renderer renderer(scene, settings);
-    const std::size_t after = residentBytes(), built = after > before ? after - before : 0;
+    const std::size_t after = residentBytes();
+    // An environment map: its texels and the distribution that samples them, held whole (read while the
+    // renderer was made: not part of what building the geometry added)
+    const render::EnvironmentMap* map = renderer.environmentMap();
+    const std::size_t environmentBytes = map ? map->image.rgb.size() * sizeof(float) + map->distribution.bytes() : 0;
+    const std::size_t grown = after > before ? after - before : 0, built = grown > environmentBytes ? grown - environmentBytes : 0;
     std::size_t triangles = 0, arrays = 0;
     for (std::size_t i = 0; i < renderer.renderScene().prototypeCount(); ++i) {
         const shapes::Prototype& p = renderer.renderScene().prototype(int(i));
@@ -142,8 +149,22 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
     const std::size_t film = pixels * (sizeof(render::Pixel) + 11 * sizeof(float));
     out << "memory: geometry " << byteSize(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
         << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with Embree (device and BVHs) added " << byteSize(built)
-        << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height()
-        << "), total about " << byteSize(std::max(arrays, built) + film) << "\n";
+        << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height() << ")";
+    // Textures: their tiles are read as lookups need them, into a cache of render.texture_cache_mb, so
+    // they take at most the smaller of the cache and all their pixels with the MIP levels made on
+    // demand (a third more than the images)
+    std::size_t textureBytes = 0;
+    if (scene.render.textures && !settings.noTextures) {
+        const render::SceneTextures textures(scene, true, scene.render.textureCacheMb);
+        const std::size_t images = std::size_t(std::max<std::int64_t>(0, textures.system().stats().imageBytes)) * 4 / 3;
+        const std::size_t cache = std::size_t(scene.render.textureCacheMb * 1024 * 1024);
+        textureBytes = std::min(images, cache);
+        if (images > 0)
+            out << ", textures up to " << byteSize(textureBytes) << " (" << byteSize(images) << " with their MIP levels, a cache of "
+                << byteSize(cache) << ": render.texture_cache_mb)";
+    }
+    if (map) out << ", environment map " << byteSize(environmentBytes) << " (" << map->image.width << "x" << map->image.height << ")";
+    out << ", total about " << byteSize(std::max(arrays, built) + film + textureBytes + environmentBytes) << "\n";
     return int(kExitOk);
 }
 
@@ -154,8 +175,9 @@ Resolution parseResolution(const std::string& text) {
     const auto size = parseWidthHeight(text);
     if (!size) throw Error(ErrorKind::Usage, "--resolution: expected WIDTHxHEIGHT, got '" + text + "'");
     const Resolution r{size->first, size->second};
-    if (r.width < 1 || r.height < 1 || r.width > 32768 || r.height > 32768)
-        throw Error(ErrorKind::Usage, "--resolution: sizes must be 1 to 32768, got '" + text + "'");
+    const int largest = resourceLimits().maxResolution;
+    if (r.width < 1 || r.height < 1 || r.width > largest || r.height > largest)
+        throw Error(ErrorKind::Usage, "--resolution: sizes must be 1 to " + std::to_string(largest) + " (--max-resolution), got '" + text + "'");
     return r;
 }
 
@@ -173,6 +195,35 @@ void checkFrameMemory(int width, int height, bool aovs, double maxMemoryGiB) {
     message << std::fixed << std::setprecision(1) << "a " << width << "x" << height << " frame needs about " << needed / kGiB
             << " GiB of memory (its film and images), more than the " << allowed / kGiB << " GiB allowed ("
             << (maxMemoryGiB > 0 ? "--max-memory" : "the machine's memory; --max-memory allows more") << ")";
+    throw Error(ErrorKind::Data, message.str());
+}
+
+/// "36.0 hours", "12.5 days", "3.2 years".
+std::string duration(double seconds) {
+    std::ostringstream text;
+    text << std::fixed << std::setprecision(1);
+    const double hours = seconds / 3600, days = hours / 24;
+    if (hours < 48) text << hours << " hours";
+    else if (days < 730) text << days << " days";
+    else text << days / 365.25 << " years";
+    return text.str();
+}
+
+/// A task that would take days or years is refused before anything is built (a scene asking for
+/// 1e9 spp was a legitimate-looking job that never ended): its samples at a fast rate of keyray's,
+/// kSamplesPerCoreSecond, against --max-time. The rate is a constant, not a measurement, so the answer is
+/// the same on every machine and under any load; it is five times the benchmark turntable's (about 2
+/// million a second per core, docs/PERFORMANCE.md), so the real time of a lit scene is usually longer.
+void checkTaskTime(int width, int height, int spp, std::size_t frames, double maxTimeHours) {
+    constexpr double kSamplesPerCoreSecond = 1e7;
+    const double samples = double(width) * double(height) * double(spp) * double(frames);
+    const double seconds = samples / kSamplesPerCoreSecond;
+    if (seconds <= maxTimeHours * 3600) return;
+    std::ostringstream message;
+    message << count(frames, "frame", "frames") << " of " << width << "x" << height << " pixels at " << spp << " spp ("
+            << std::setprecision(3) << samples << " samples) would take about " << duration(seconds)
+            << " of CPU time at 10 million samples a second per core, more than the " << duration(maxTimeHours * 3600)
+            << " allowed (--max-time HOURS allows more)";
     throw Error(ErrorKind::Data, message.str());
 }
 
@@ -214,6 +265,10 @@ Command addRender(CLI::App& app) {
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(CLI::PositiveNumber);
+    c->add_option("--max-time", o->maxTimeHours,
+                  "Refuse a task whose samples would take more than this many hours of CPU time at 10 million samples a second per core "
+                  "(default 168: 7 days)")
+        ->check(CLI::PositiveNumber);
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
     return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
@@ -238,6 +293,11 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.width = std::max(1, int(std::lround(baseW * options.scale)));
     settings.height = std::max(1, int(std::lround(baseH * options.scale)));
 
+    // --scale can take a frame past the largest side a scene may ask for
+    const int largest = resourceLimits().maxResolution;
+    if (settings.width > largest || settings.height > largest)
+        throw Error(ErrorKind::Usage, "--scale: " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                                          " is larger than " + std::to_string(largest) + " pixels a side (--max-resolution)");
     checkFrameMemory(settings.width, settings.height, options.aovs, options.maxMemoryGiB);
 
     const std::string pattern = io::normalisePattern(options.output.empty() ? r.output : options.output);
@@ -337,6 +397,9 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
                                                                                   : State::Stale;
         plan.push_back({frame, path, state, reason});
     }
+    const std::size_t toRender = std::size_t(
+        std::count_if(plan.begin(), plan.end(), [](const PlannedFrame& f) { return f.state != PlannedFrame::State::UpToDate; }));
+    checkTaskTime(settings.width, settings.height, inputs.spp, toRender, options.maxTimeHours);
     if (options.check) return printCheck(scene, settings, task, plan, out);
 
     std::vector<FrameRecord> records;

@@ -9,6 +9,9 @@ namespace {
 // the handler and read between tiles
 volatile std::sig_atomic_t receivedSignal = 0, receivedFinish = 0;
 struct sigaction previousInt, previousTerm, previousUsr1;
+// Guards alive now: only the outermost installs, clears and restores (keyray::cli::run makes one first
+// thing, before the scene is read; the render loop and video encoding make their own inside it)
+int guardsAlive = 0;
 
 extern "C" void recordSignal(int signal) { receivedSignal = signal; }
 extern "C" void recordFinish(int signal) { receivedFinish = signal; }
@@ -16,6 +19,7 @@ extern "C" void recordFinish(int signal) { receivedFinish = signal; }
 }  // namespace
 
 StopOnSignals::StopOnSignals() {
+    if (guardsAlive++ > 0) return;
     receivedSignal = 0;
     receivedFinish = 0;
     struct sigaction action {};
@@ -35,6 +39,7 @@ StopOnSignals::StopOnSignals() {
 }
 
 StopOnSignals::~StopOnSignals() {
+    if (--guardsAlive > 0) return;
     sigaction(SIGINT, &previousInt, nullptr);
     sigaction(SIGTERM, &previousTerm, nullptr);
     sigaction(SIGUSR1, &previousUsr1, nullptr);

@@ -18,6 +18,8 @@ namespace keyray::io {
 
 namespace {
 
+constexpr std::int64_t kMaxSelectedFrames = 1'000'000;
+
 /// A frame number of a selection, parsed into 64 bits so that no value overflows, then refused
 /// when outside the scene's int frame numbers.
 int frameNumber(const std::string& digits, const std::string& part) {
@@ -52,11 +54,11 @@ std::vector<int> parseFrameSelection(const std::string& text) {
         const std::int64_t step = m[3].matched ? frameNumber(m[3], part) : 1;
         if (last < first) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' ends before it starts");
         if (step < 1) throw Error(ErrorKind::Usage, "--frames: the step in '" + part + "' must be at least 1");
-        if (last - first > 10'000'000) throw Error(ErrorKind::Usage, "--frames: the range '" + part + "' is too long");
-        // The whole selection, before it is made: "1-6000130" took over 10 s to fill and sort under the
-        // sanitizers (fuzz_frames), and a million frames is 11 hours of video at 24 fps
-        if (double(frames.size()) + double(last - first) / double(step) >= 1'000'000)
-            throw Error(ErrorKind::Usage, "--frames: more than 1000000 frames selected");
+        // One limit on the whole selection, counted before it is made (so also before a long range is
+        // filled): "1-6000130" took over 10 s to fill and sort under the sanitizers (fuzz_frames), and
+        // a million frames is 11 hours of video at 24 fps
+        if (std::int64_t(frames.size()) + (last - first) / step + 1 > kMaxSelectedFrames)
+            throw Error(ErrorKind::Usage, "--frames: more than " + std::to_string(kMaxSelectedFrames) + " frames selected");
         for (std::int64_t f = first; f <= last; f += step) frames.push_back(int(f));
     }
     if (frames.empty()) throw Error(ErrorKind::Usage, "--frames: no frames selected");

@@ -5,6 +5,7 @@
 #include "yaml_reader.hpp"
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/limits.hpp>
 #include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
@@ -45,7 +46,9 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         const std::string path = map.path("resolution");
         const std::string form = "expected [width, height] or WIDTHxHEIGHT, e.g. [640, 360] or 640x360, got ";
         auto checkSize = [&](const Node& at, const std::string& p, long v) {
-            if (v < 1 || v > 32768) L.fail(at, p, "expected a size of 1 to 32768 pixels, got " + std::to_string(v));
+            const int largest = resourceLimits().maxResolution;
+            if (v < 1 || v > largest)
+                L.fail(at, p, "expected a size of 1 to " + std::to_string(largest) + " pixels (--max-resolution), got " + std::to_string(v));
             return int(v);
         };
         if (n->kind == Kind::Scalar && n->plain) {

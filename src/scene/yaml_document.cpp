@@ -82,7 +82,7 @@ private:
 
     void open(YamlNode* node, YAML::anchor_t anchor, const YAML::Mark& mark) {
         if (int(stack_.size()) >= limits_.maxDepth)
-            fail(mark, "nesting deeper than " + std::to_string(limits_.maxDepth) + " levels");
+            fail(mark, "nesting deeper than " + std::to_string(limits_.maxDepth) + " levels (--max-depth)");
         stack_.push_back({node, anchor});
     }
 

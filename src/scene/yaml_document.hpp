@@ -5,6 +5,8 @@
 // node, every node knows how many nodes it expands to, and a document that expands past a budget, or
 // nests too deep, is refused while it is parsed.
 
+#include <keyray/core/limits.hpp>
+
 #include <cstddef>
 #include <deque>
 #include <string>
@@ -26,7 +28,7 @@ struct YamlNode {
 
 struct YamlLimits {
     std::size_t maxExpandedNodes = 1'000'000;
-    int maxDepth = 128;
+    int maxDepth = resourceLimits().maxNesting;  // --max-depth
 };
 
 class YamlDocument {

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -135,6 +136,15 @@ TEST(FrameRanges, BlenderDotsAndNumbersOutsideInt) {
     EXPECT_EQ(usageError([] { io::parseFrameSelection("3..1"); }), "--frames: the range '3..1' ends before it starts");
 }
 
+TEST(FrameRanges, OneLimitOnTheFramesSelected) {
+    // A long range with a step is as many frames as it selects (a per-range limit of 10,000,000 refused it)
+    EXPECT_EQ(io::parseFrameSelection("1-50000001:100000").size(), 501u);
+    EXPECT_EQ(io::parseFrameSelection("1-1000000").size(), 1000000u);
+    EXPECT_EQ(usageError([] { io::parseFrameSelection("1-1000001"); }), "--frames: more than 1000000 frames selected");
+    EXPECT_EQ(usageError([] { io::parseFrameSelection("1-20000000"); }), "--frames: more than 1000000 frames selected");
+    EXPECT_EQ(usageError([] { io::parseFrameSelection("1-600000,600001-1200000"); }), "--frames: more than 1000000 frames selected");
+}
+
 TEST(FarmRender, ChunkOfASelectionAndAChunkPastTheEnd) {
     TempFolder dir("farm-chunk");
     const std::string scene = dir.write("s.yaml", kScene), pattern = dir.file("out/f_##.png");
@@ -227,50 +237,33 @@ TEST(FarmRender, SummaryLogAndProgressStyles) {
     EXPECT_NE(failedLog.find("\"exit_code\": 74}"), std::string::npos);
 }
 
+TEST(FarmCheck, MemoryCountsTexturesUpToTheirCacheAndTheEnvironmentMap) {
+    TempFolder dir("farm-check-textures");
+    // The helmet: four 2048 x 2048 JPEG textures in its GLB (48 MiB of pixels, 64 MiB with MIP levels)
+    // and a 1024 x 512 HDR map (6 MiB of texels, 4 MiB of distribution)
+    const std::string helmet = std::string(KEYRAY_SOURCE_DIR) + "/scenes/helmet.yaml";
+    const std::vector<std::string> args{"render", helmet, "-o", dir.file("f_####.png"), "--frames", "13", "--resolution", "64x36", "--check"};
+    const auto check = runCli(args);
+    EXPECT_EQ(check.code, 0) << check.err;
+    EXPECT_TRUE(std::regex_search(check.out, std::regex(", film 261\\.0 KiB \\(64x36\\), textures up to 64\\.0 MiB \\(64\\.0 MiB with their MIP "
+                                                        "levels, a cache of 256\\.0 MiB: render\\.texture_cache_mb\\), environment map 10\\.0 MiB "
+                                                        "\\(1024x512\\), total about [0-9.]+ MiB\n$")))
+        << check.out;
+    std::vector<std::string> untextured = args;
+    untextured.push_back("--no-textures");
+    const auto plain = runCli(untextured);
+    EXPECT_EQ(plain.out.find("textures up to"), std::string::npos) << plain.out;
+    EXPECT_NE(plain.out.find(", environment map 10.0 MiB (1024x512), total about "), std::string::npos) << plain.out;
+}
+
 // --- keyray as a separate process: signals, kills, two tasks at once ---
 
-struct Child {
-    pid_t pid = -1;
-    int stderrFd = -1;  ///< the read end of its standard error, when captured
-};
+using testing::Process;
+using testing::waitForText;
+using testing::waitStatus;
 
-Child spawn(const std::vector<std::string>& args, bool captureStderr = false) {
-    int pipeFds[2] = {-1, -1};
-    if (captureStderr && pipe(pipeFds) != 0) return {};
-    // The argument vector is made before fork: the child of a threaded process may only call
-    // async-signal-safe functions (no allocation) until it execs
-    std::vector<const char*> argv{KEYRAY_BINARY};
-    for (const std::string& a : args) argv.push_back(a.c_str());
-    argv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-        if (captureStderr) {
-            dup2(pipeFds[1], STDERR_FILENO);
-            close(pipeFds[0]);
-            close(pipeFds[1]);
-        }
-        execv(KEYRAY_BINARY, const_cast<char* const*>(argv.data()));
-        _exit(127);
-    }
-    if (captureStderr) close(pipeFds[1]);
-    return {pid, captureStderr ? pipeFds[0] : -1};
-}
-
-/// Reads the child's standard error until \p text appears (true) or it closes (false).
-bool waitForText(const Child& child, const std::string& text, std::string& seen) {
-    char buffer[256];
-    while (seen.find(text) == std::string::npos) {
-        const ssize_t n = read(child.stderrFd, buffer, sizeof buffer);
-        if (n <= 0) return false;
-        seen.append(buffer, std::size_t(n));
-    }
-    return true;
-}
-
-int waitStatus(pid_t pid) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return status;
+Process spawn(const std::vector<std::string>& args, bool captureStderr = false) {
+    return testing::spawnProgram(KEYRAY_BINARY, args, captureStderr);
 }
 
 bool samePixels(const std::string& a, const std::string& b) {
@@ -279,12 +272,9 @@ bool samePixels(const std::string& a, const std::string& b) {
 }
 
 /// Sends \p signal, reads the rest of the child's standard error into \p seen, and returns its wait status.
-int signalAndWait(const Child& child, int signal, std::string& seen) {
+int signalAndWait(const Process& child, int signal, std::string& seen) {
     kill(child.pid, signal);
-    char buffer[512];
-    for (ssize_t n; (n = read(child.stderrFd, buffer, sizeof buffer)) > 0;) seen.append(buffer, std::size_t(n));
-    close(child.stderrFd);
-    return waitStatus(child.pid);
+    return testing::finish(child, seen);
 }
 
 /// The files of \p folder that are keyray's temporaries (their names start with '.').
@@ -299,7 +289,7 @@ TEST(FarmSignals, SigtermMidFrameExits143WithinFiveSecondsLeavingNoFile) {
     TempFolder dir("farm-term");
     const std::string scene = dir.write("s.yaml", kScene), pattern = dir.file("out/f_#.png");
     // One thread at 256 spp: a 640x360 frame takes far longer than the test waits
-    Child child = spawn({"render", scene, "-o", pattern, "--frames", "2", "--resolution", "640x360", "--spp", "256", "--threads", "1",
+    Process child = spawn({"render", scene, "-o", pattern, "--frames", "2", "--resolution", "640x360", "--spp", "256", "--threads", "1",
                          "--progress", "openjd"},
                         true);
     ASSERT_GT(child.pid, 0);
@@ -318,10 +308,53 @@ TEST(FarmSignals, SigtermMidFrameExits143WithinFiveSecondsLeavingNoFile) {
     EXPECT_TRUE(testing::names(dir.file("out")).empty()) << "no final and no temporary file";
 }
 
+/// Runs keyray with its scene read from the FIFO \p fifo and sends \p signal while it reads it: once the
+/// FIFO opens for writing, keyray is past its start-up and blocked reading the scene (a deterministic
+/// moment, not a delay), then it gets \p text.
+testing::Finished signalWhileTheSceneLoads(const std::vector<std::string>& args, const std::string& fifo, const std::string& text,
+                                           int signal) {
+    testing::Finished result;
+    if (mkfifo(fifo.c_str(), 0600) != 0) return {-1, "mkfifo failed"};
+    const Process child = spawn(args, true);
+    int fd = -1;
+    // Without a reader, a non-blocking open fails (ENXIO): at most 60 s for keyray to open its scene
+    for (int tries = 0; fd < 0 && tries < 60000; ++tries) {
+        fd = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+        if (fd < 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    kill(child.pid, signal);
+    if (fd >= 0) {
+        fcntl(fd, F_SETFL, 0);
+        EXPECT_EQ(write(fd, text.data(), text.size()), ssize_t(text.size()));
+        close(fd);
+    }
+    result.status = testing::finish(child, result.err);
+    return result;
+}
+
+TEST(FarmSignals, SigtermOrSigusr1WhileTheSceneLoadsStopsBeforeTheFirstFrame) {
+    TempFolder dir("farm-load");
+    const std::string fifo = dir.file("s.yaml"), pattern = dir.file("out/f_#.png");
+    const std::vector<std::string> render{"render", fifo, "-o", pattern, "--frames", "1-2", "--resolution", "32x18", "--spp", "1"};
+    const auto term = signalWhileTheSceneLoads(render, fifo, kScene, SIGTERM);
+    EXPECT_EQ(term.exitCode(), 143) << term.err;  // was -15: killed by the signal, the handlers not yet installed
+    EXPECT_EQ(term.err, "keyray: stopped by SIGTERM before frame 1; 0 frames written, none partly (run again to resume)\n");
+    std::filesystem::remove(fifo);
+    const auto usr1 = signalWhileTheSceneLoads(render, fifo, kScene, SIGUSR1);
+    EXPECT_EQ(usr1.exitCode(), 75) << usr1.err;
+    EXPECT_EQ(usr1.err, "keyray: stopped by SIGUSR1 before frame 1; 0 frames written, none partly (run again to resume)\n");
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+    // A command that does not render ends as the signal would have ended it, once it is done
+    std::filesystem::remove(fifo);
+    const auto validate = signalWhileTheSceneLoads({"validate", fifo}, fifo, kScene, SIGTERM);
+    EXPECT_EQ(validate.exitCode(), 143) << validate.err;
+    EXPECT_EQ(validate.err, "keyray: stopped by SIGTERM\n");
+}
+
 TEST(FarmSignals, Sigusr1FinishesTheFrameThenExits75AndARerunResumes) {
     TempFolder dir("farm-usr1");
     const std::string scene = dir.write("s.yaml", kScene), pattern = dir.file("out/f_#.png");
-    Child child = spawn({"render", scene, "-o", pattern, "--frames", "1-3", "--resolution", "96x54", "--spp", "64", "--threads", "1",
+    Process child = spawn({"render", scene, "-o", pattern, "--frames", "1-3", "--resolution", "96x54", "--spp", "64", "--threads", "1",
                          "--progress", "openjd"},
                         true);
     std::string seen;
@@ -359,7 +392,7 @@ TEST(FarmSignals, SigkillAtRandomMomentsThenAResumedRunEqualsAnUninterruptedRend
     const std::string pattern = dir.file("out/f_#.png");
     int killed = 0;
     for (int trial = 0; trial < 10; ++trial) {
-        const Child child = spawn(args(pattern, {"--overwrite"}));
+        const Process child = spawn(args(pattern, {"--overwrite"}));
         std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
         kill(child.pid, SIGKILL);
         const int status = waitStatus(child.pid);
@@ -389,7 +422,7 @@ TEST(FarmConcurrency, TwoTasksRenderingTheSameFramesAtOnceLeaveValidFrames) {
     for (int round = 0; round < 2; ++round) {
         std::vector<std::string> a{"render", scene, "-o", pattern, "--quiet", "--threads", "1", "--spp", "4"};
         if (round == 0) a.push_back("--overwrite");
-        const Child first = spawn(a), second = spawn(a);
+        const Process first = spawn(a), second = spawn(a);
         const int s1 = waitStatus(first.pid), s2 = waitStatus(second.pid);
         EXPECT_TRUE(WIFEXITED(s1) && WEXITSTATUS(s1) == 0) << round;
         EXPECT_TRUE(WIFEXITED(s2) && WEXITSTATUS(s2) == 0) << round;

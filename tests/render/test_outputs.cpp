@@ -54,51 +54,10 @@ bool decodes(const std::string& path) {
     return image.read(0, 0, true);
 }
 
-/// The keyray binary in a child process; its standard error through a pipe (a pipe has no file size
-/// limit). \p fileSizeLimit > 0: RLIMIT_FSIZE with SIGXFSZ ignored, so writes past it fail with EFBIG,
-/// as on a full disk. \p signalAfterMs > 0: that signal is sent after so many milliseconds.
-struct Child {
-    int status = 0;
-    std::string err;
-    int exitCode() const { return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status); }
-};
-/// Runs keyray with \p args; with \p signal, sends it once \p signalAfterText has appeared on its
-/// standard error (a progress line: a fixed delay raced the start-up on a loaded machine).
-Child runBinary(std::vector<std::string> args, rlim_t fileSizeLimit = 0, int signal = 0, const std::string& signalAfterText = "") {
-    args.insert(args.begin(), KEYRAY_BINARY);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    int pipeFds[2];
-    if (pipe(pipeFds) != 0) return {-1, "pipe failed"};
-    const pid_t child = fork();
-    if (child == 0) {
-        dup2(pipeFds[1], STDERR_FILENO);
-        close(pipeFds[0]);
-        close(pipeFds[1]);
-        if (fileSizeLimit > 0) {
-            std::signal(SIGXFSZ, SIG_IGN);  // ignored dispositions survive exec
-            const rlimit limit{fileSizeLimit, fileSizeLimit};
-            setrlimit(RLIMIT_FSIZE, &limit);
-        }
-        execv(KEYRAY_BINARY, argv.data());
-        _exit(127);
-    }
-    close(pipeFds[1]);
-    Child result;
-    char buffer[4096];
-    if (signal) {
-        while (result.err.find(signalAfterText) == std::string::npos) {
-            const ssize_t n = read(pipeFds[0], buffer, sizeof buffer);
-            if (n <= 0) break;
-            result.err.append(buffer, std::size_t(n));
-        }
-        kill(child, signal);
-    }
-    for (ssize_t n; (n = read(pipeFds[0], buffer, sizeof buffer)) > 0;) result.err.append(buffer, std::size_t(n));
-    close(pipeFds[0]);
-    waitpid(child, &result.status, 0);
-    return result;
+/// The keyray binary run to its end in a child process (testing::runProgram).
+testing::Finished runBinary(const std::vector<std::string>& args, rlim_t fileSizeLimit = 0, int signal = 0,
+                            const std::string& signalAfterText = "") {
+    return testing::runProgram(KEYRAY_BINARY, args, fileSizeLimit, signal, signalAfterText);
 }
 
 TEST(Outputs, AFullDiskIsExit74AndEveryFinalFrameStaysWhole) {
@@ -110,7 +69,7 @@ TEST(Outputs, AFullDiskIsExit74AndEveryFinalFrameStaysWhole) {
         const std::string good = readBytes(io::framePath(pattern, 1));
 
         // --overwrite on a full disk: the good frame 1 is not replaced by a short one
-        const Child overwrite = runBinary({"render", scene, "-o", pattern, "--overwrite", "--quiet"}, 200);
+        const testing::Finished overwrite = runBinary({"render", scene, "-o", pattern, "--overwrite", "--quiet"}, 200);
         EXPECT_EQ(overwrite.exitCode(), 74) << ext << ": " << overwrite.err;
         const std::string prefix = io::framePath(pattern, 1) + ": write failed after 200 of ";
         EXPECT_EQ(overwrite.err.rfind(prefix, 0), 0u) << overwrite.err;
@@ -118,7 +77,7 @@ TEST(Outputs, AFullDiskIsExit74AndEveryFinalFrameStaysWhole) {
         EXPECT_EQ(readBytes(io::framePath(pattern, 1)), good) << ext;
 
         // Resuming on a full disk: frame 1 is up to date, frame 2 fails, no final frame is short
-        const Child resume = runBinary({"render", scene, "-o", pattern}, 200);
+        const testing::Finished resume = runBinary({"render", scene, "-o", pattern}, 200);
         EXPECT_EQ(resume.exitCode(), 74) << ext << ": " << resume.err;
         EXPECT_EQ(resume.err.rfind("skipped 1 frame that is up to date\n" + io::framePath(pattern, 2) + ": write failed after 200 of ", 0), 0u)
             << resume.err;
@@ -134,12 +93,12 @@ TEST(Outputs, SigtermWhileRenderingStopsWithoutATemporaryAndExits143) {
     // A slow frame (many tiles, each quick), so the signal arrives between tiles
     const std::vector<std::string> args{"render", scene, "-o", pattern, "--resolution", "320x240", "--spp", "400", "--frames", "1", "--progress", "openjd"};
     const std::string started = "openjd_status: rendering frame 1 (1 of 1)\n";
-    const Child stopped = runBinary(args, 0, SIGTERM, started);
+    const testing::Finished stopped = runBinary(args, 0, SIGTERM, started);
     ASSERT_EQ(stopped.exitCode(), 143) << stopped.err;
     EXPECT_EQ(stopped.err, started + "keyray: stopped by SIGTERM while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
     EXPECT_TRUE(!fs::exists(dir.file("seq")) || names(dir.file("seq")).empty());
 
-    const Child interrupted = runBinary(args, 0, SIGINT, started);
+    const testing::Finished interrupted = runBinary(args, 0, SIGINT, started);
     EXPECT_EQ(interrupted.exitCode(), 130) << interrupted.err;
     EXPECT_EQ(interrupted.err, started + "keyray: stopped by SIGINT while rendering frame 1; 0 frames written, none partly (run again to resume)\n");
 }

@@ -111,11 +111,11 @@ const BadScene kBadScenes[] = {
     {"ResolutionOneNumber", "keyray: 1\nrender: {resolution: [640]}\n",
      "scene.yaml:2:22: render.resolution: expected [width, height] or WIDTHxHEIGHT, e.g. [640, 360] or 640x360, got a list of 1"},
     {"ResolutionTooLarge", "keyray: 1\nrender: {resolution: 40000x270}\n",
-     "scene.yaml:2:22: render.resolution: expected a size of 1 to 32768 pixels, got 40000"},
+     "scene.yaml:2:22: render.resolution: expected a size of 1 to 32768 pixels (--max-resolution), got 40000"},
     {"ResolutionZero", "keyray: 1\nrender: {resolution: 0x270}\n",
-     "scene.yaml:2:22: render.resolution: expected a size of 1 to 32768 pixels, got 0"},
+     "scene.yaml:2:22: render.resolution: expected a size of 1 to 32768 pixels (--max-resolution), got 0"},
     {"ResolutionItemTooLarge", "keyray: 1\nrender: {resolution: [640, 40000]}\n",
-     "scene.yaml:2:28: render.resolution[1]: expected a size of 1 to 32768 pixels, got 40000"},
+     "scene.yaml:2:28: render.resolution[1]: expected a size of 1 to 32768 pixels (--max-resolution), got 40000"},
     {"KeysNotAList", "keyray: 1\ncamera:\n  fov: {keys: 40}\n",
      "scene.yaml:3:15: camera.fov.keys: expected a list of keys [frame, value], got 40"},
     {"BoxSizeNotPositive", "keyray: 1\nobjects:\n  - {name: a, shape: {type: box, size: [1, -2, 1]}}\n",
@@ -138,7 +138,7 @@ TEST(LoaderErrors, DeepNesting) {
         parseScene(yaml, "scene.yaml", "/");
         FAIL();
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "scene.yaml:2:131: nesting deeper than 128 levels");
+        EXPECT_STREQ(e.what(), "scene.yaml:2:131: nesting deeper than 128 levels (--max-depth)");
     }
 }
 

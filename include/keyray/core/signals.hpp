@@ -11,7 +11,9 @@
 namespace keyray {
 
 /// Installs the handlers for its lifetime and restores the earlier ones afterwards; clears the
-/// recorded signal when it is made. Not nestable.
+/// recorded signal when it is made. Nestable: a guard made while another lives does nothing, so a
+/// signal that came earlier (while the scene was read, under keyray::cli::run's guard) stays recorded.
+/// Made and destroyed on the main thread only.
 class StopOnSignals {
 public:
     StopOnSignals();
