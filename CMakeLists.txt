@@ -51,6 +51,7 @@ add_library(keyray_core STATIC
   src/core/text.cpp
   src/core/signals.cpp
   src/core/paths.cpp
+  src/core/view_transform.cpp
 )
 target_include_directories(keyray_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(keyray_core PUBLIC glm::glm)
@@ -83,6 +84,7 @@ add_library(keyray_render STATIC
   src/render/film.cpp
   src/render/renderer.cpp
   src/render/texturing.cpp
+  src/render/denoise.cpp
 )
 # render reads images (environment maps, textures) through io, the one layer that knows OpenImageIO
 target_link_libraries(keyray_render PUBLIC keyray_scene keyray_io embree TBB::tbb)
@@ -109,6 +111,7 @@ add_library(keyray_cli STATIC
   src/cli/provenance.cpp
   src/cli/compare_command.cpp
   src/cli/video_commands.cpp
+  src/cli/denoise_command.cpp
   src/cli/help_command.cpp
 )
 target_link_libraries(keyray_cli PUBLIC keyray_render keyray_io CLI11::CLI11)
@@ -132,7 +135,7 @@ if(KEYRAY_BUILD_TESTS)
   include(GoogleTest)
   # KEYRAY_DCHECK, both on and off, whatever the build type
   add_executable(test_core tests/core/test_check_active.cpp tests/core/test_check_inactive.cpp tests/core/test_distribution.cpp
-    tests/core/test_paths.cpp)
+    tests/core/test_paths.cpp tests/core/test_view_transform.cpp)
   target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/include)
   target_link_libraries(test_core PRIVATE keyray_core GTest::gtest_main glm::glm)
   gtest_discover_tests(test_core DISCOVERY_TIMEOUT 60)
@@ -173,7 +176,8 @@ if(KEYRAY_BUILD_TESTS)
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
     tests/render/test_pbr.cpp
-    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp)
+    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp
+    tests/render/test_denoise.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)

@@ -65,6 +65,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         addEval(app),
         addPlot(app),
         addSplineDemo(app),
+        addDenoise(app),
         addHelp(app),
     };
 

@@ -6,6 +6,7 @@
 #include <keyray/core/error.hpp>
 #include <keyray/scene/scene_desc.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -41,6 +42,10 @@ struct RenderOptions {
     /// --progress style name ("" chooses by terminal) and the --log-json file ("" for none)
     std::string progress, logJson;
     bool noTextures = false;
+    /// --denoise, and --view, --look, --exposure over the scene's (empty, NaN: the scene's)
+    bool denoise = false;
+    std::string view, look;
+    double exposure = std::nan("");
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.
@@ -72,6 +77,13 @@ Command addValidate(CLI::App& app);
 Command addEval(CLI::App& app);
 /// Adds `keyray plot`.
 Command addPlot(CLI::App& app);
+/// Adds `keyray denoise`.
+Command addDenoise(CLI::App& app);
+/// The view settings of 8-bit output: the scene's, with the command line's --view, --look, --exposure
+/// over them. Throws keyray::Error (Usage) for a look the view does not have.
+ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string& view, const std::string& look, double exposure);
+/// Adds the --view, --look and --exposure options of 8-bit output to \p command.
+void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure);
 /// Adds `keyray help [TOPIC]` and `keyray help --man`; add it last, after the commands it describes.
 Command addHelp(CLI::App& app);
 

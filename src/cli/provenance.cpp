@@ -105,6 +105,8 @@ Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHa
         {"scene", sceneHash},
     };
     if (in.noTextures) provenance.insert(provenance.end() - 1, {"textures", "off"});  // only when off: earlier frames stay current
+    if (in.display != "standard") provenance.insert(provenance.end() - 1, {"view", in.display});
+    if (in.denoise) provenance.insert(provenance.end() - 1, {"denoise", "nlm"});
     return provenance;
 }
 

@@ -27,6 +27,8 @@ struct ProvenanceInputs {
     bool aovs = false, fixedNoise = false;
     bool noTextures = false;
     std::string embreeIsa;  ///< empty: Embree's choice
+    std::string display = "standard";  ///< PNG: the view transform, look and exposure ("standard": the default)
+    bool denoise = false;
 };
 
 /// The hash of what in \p scene's files affects pixels: its source file's bytes, plus the path, size

@@ -12,6 +12,7 @@
 #include <keyray/io/atomic_file.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/sequence.hpp>
+#include <keyray/render/denoise.hpp>
 #include <keyray/render/renderer.hpp>
 #include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
@@ -138,8 +139,8 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
                   p.areaCdf.size() * sizeof(float);
     }
     const std::size_t pixels = std::size_t(renderer.width()) * std::size_t(renderer.height());
-    // The accumulation buffer, and the float image written from it (at most 11 channels: RGBA, Z, N, albedo)
-    const std::size_t film = pixels * (sizeof(render::Pixel) + 11 * sizeof(float));
+    // The accumulation buffer, and the float image written from it (at most 14 channels: RGBA, Z, N, albedo, variance)
+    const std::size_t film = pixels * (sizeof(render::Pixel) + 14 * sizeof(float));
     out << "memory: geometry " << byteSize(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
         << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with Embree (device and BVHs) added " << byteSize(built)
         << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height()
@@ -214,9 +215,36 @@ Command addRender(CLI::App& app) {
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(CLI::PositiveNumber);
+    c->add_flag("--denoise", o->denoise, "Denoise the beauty pass (NL-means with the albedo, normal and depth features; EXR keeps the noisy one as noisy.R/G/B)");
+    addViewOptions(*c, o->view, o->look, o->exposure);
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
     return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
+}
+
+ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string& view, const std::string& look, double exposure) {
+    ViewSettings settings{scene.view, scene.look, scene.exposure};
+    for (const auto& [name, value] : viewTransformNames())
+        if (name == view) settings.view = value;
+    for (const auto& [name, value] : lookNames())
+        if (name == look) settings.look = value;
+    if (!std::isnan(exposure)) settings.exposure = exposure;
+    if (!lookFitsView(settings.look, settings.view))
+        throw Error(ErrorKind::Usage, "--look: the look " + lookName(settings.look) + " is one of the filmic view's, not of " +
+                                          viewTransformName(settings.view));
+    return settings;
+}
+
+void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure) {
+    std::vector<std::string> views, looks;
+    for (const auto& entry : viewTransformNames()) views.emplace_back(entry.first);
+    for (const auto& entry : lookNames()) looks.emplace_back(entry.first);
+    command.add_option("--view", view, "View transform of 8-bit output: standard, filmic, agx, khronos-neutral (default: the scene's render.view)")
+        ->check(CLI::IsMember(views));
+    command.add_option("--look", look, "Look: none, punchy, high-contrast, low-contrast (the last two: filmic only; default: the scene's)")
+        ->check(CLI::IsMember(looks));
+    command.add_option("--exposure", exposure, "Exposure of 8-bit output in stops (default: the scene's render.exposure)")
+        ->check(CLI::Range(-64.0, 64.0));
 }
 
 int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err) {
@@ -239,6 +267,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.height = std::max(1, int(std::lround(baseH * options.scale)));
 
     checkFrameMemory(settings.width, settings.height, options.aovs, options.maxMemoryGiB);
+    const ViewSettings view = viewSettings(r, options.view, options.look, options.exposure);
+    const bool denoise = options.denoise || r.denoise;
 
     const std::string pattern = io::normalisePattern(options.output.empty() ? r.output : options.output);
     const std::string ext = lowerExtension(pattern);
@@ -314,6 +344,9 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     inputs.fixedNoise = options.fixedNoise;
     inputs.noTextures = options.noTextures;
     inputs.embreeIsa = options.embreeIsa;
+    if (ext == ".png" && (view.view != ViewTransform::Standard || view.look != Look::None || view.exposure != 0))
+        inputs.display = viewTransformName(view.view) + ", look " + lookName(view.look) + ", exposure " + formatNumber(view.exposure);
+    inputs.denoise = denoise;
     const std::string sceneHash = sceneContentHash(scene);
     std::vector<PlannedFrame> plan;
     for (const int frame : frames) {
@@ -421,8 +454,16 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
             }
             const auto writeStart = std::chrono::steady_clock::now();
             const std::map<std::string, std::string> metadata{{kProvenanceAttribute, formatProvenance(makeProvenance(inputs, sceneHash, frame))}};
-            if (ext == ".png") io::writeImageAtomically(film.displayImage(r.exposure), path, OIIO::TypeDesc::UINT8, {}, metadata);
-            else io::writeImageAtomically(film.exrImage(options.aovs), path, OIIO::TypeDesc::HALF, render::Film::exrChannelFormats(options.aovs), metadata);
+            std::vector<glm::vec3> denoised;
+            if (denoise) {
+                const render::DenoiseFrame input = render::denoiseFrame(film);
+                denoised = render::makeDenoiser("nlm")->denoise({&input}, 0);
+            }
+            const std::vector<glm::vec3>* beauty = denoise ? &denoised : nullptr;
+            if (ext == ".png") io::writeImageAtomically(film.displayImage(view, beauty), path, OIIO::TypeDesc::UINT8, {}, metadata);
+            else
+                io::writeImageAtomically(film.exrImage(options.aovs, beauty), path, OIIO::TypeDesc::HALF,
+                                         render::Film::exrChannelFormats(options.aovs, denoise), metadata);
             record.renderSeconds = stats.renderSeconds;
             record.writeSeconds = secondsSince(writeStart);
         } catch (const Error& e) {

@@ -10,6 +10,7 @@
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/turntable.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,9 @@ struct TurntableCommandOptions {
     double seconds = 4, fps = 30;
     int spp = 32;
     bool quiet = false;
+    bool denoise = false;
+    std::string view, look;
+    double exposure = std::nan("");
 };
 
 bool isScene(const std::string& path) {
@@ -107,6 +111,8 @@ Command addTurntable(CLI::App& app) {
     command->add_option("--hdri", o->hdri,
                         "Light the model by this equirectangular HDR map (.exr, .hdr; e.g. scenes/hdri/studio.exr), seen behind "
                         "it, instead of the built-in studio");
+    command->add_flag("--denoise", o->denoise, "Denoise every frame (NL-means with the albedo, normal and depth features)");
+    addViewOptions(*command, o->view, o->look, o->exposure);
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
                 // Everything that can fail before the frames are rendered fails first
@@ -143,6 +149,10 @@ Command addTurntable(CLI::App& app) {
                 const scene::SceneDesc scene = scene::parseScene(yaml, "turntable.yaml", "");
                 RenderOptions render;
                 render.quiet = o->quiet;
+                render.denoise = o->denoise;
+                render.view = o->view;
+                render.look = o->look;
+                render.exposure = o->exposure;
                 // The folder is this turntable's own: its frames are re-rendered (identically: fixed seed)
                 render.overwrite = true;
                 const int code = renderFrames(scene, render, out, err);

@@ -50,6 +50,31 @@ void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, 
     writeFileAtomically(path, bytes.data(), bytes.size());
 }
 
+OIIO::ImageBuf displayImage(const OIIO::ImageBuf& linear, const ViewSettings& view) {
+    const int width = linear.spec().width, height = linear.spec().height;
+    OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    OIIO::ImageBuf image(spec);
+    auto* bytes = static_cast<unsigned char*>(image.localpixels());
+    float rgb[3];
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            linear.getpixel(x, y, rgb, 3);
+            const glm::vec3 encoded = toDisplay(glm::vec3(rgb[0], rgb[1], rgb[2]), view);
+            unsigned char* out = bytes + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
+            for (int c = 0; c < 3; ++c) out[c] = quantiseDithered(encoded[c], std::uint32_t(x), std::uint32_t(y), std::uint32_t(c));
+        }
+    return image;
+}
+
+OIIO::ImageBuf rgbImage(const std::vector<glm::vec3>& rgb, int width, int height) {
+    OIIO::ImageBuf image(OIIO::ImageSpec(width, height, 3, OIIO::TypeDesc::FLOAT));
+    auto* values = static_cast<float*>(image.localpixels());
+    for (std::size_t i = 0; i < rgb.size() && i < std::size_t(width) * std::size_t(height); ++i)
+        for (int c = 0; c < 3; ++c) values[3 * i + std::size_t(c)] = rgb[i][c];
+    return image;
+}
+
 namespace {
 
 /// Whether \p path is a PNG file (by its signature) whose last 12 bytes are not the IEND chunk.

@@ -1,6 +1,9 @@
 #include <keyray/render/film.hpp>
 
 #include <keyray/core/color.hpp>
+#include <keyray/io/image_file.hpp>
+
+#include <glm/common.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -23,30 +26,37 @@ OIIO::ImageBuf Film::linearImage() const {
     return image;
 }
 
-OIIO::ImageBuf Film::displayImage(double exposure) const {
-    OIIO::ImageBuf image = linearImage();
-    const float scale = float(std::exp2(exposure));
-    for (OIIO::ImageBuf::Iterator<float> p(image); !p.done(); ++p)
-        for (int c = 0; c < 3; ++c) p[c] = linearToSrgb(p[c] * scale);
-    image.specmod().attribute("oiio:ColorSpace", "sRGB");
-    return image;
+OIIO::ImageBuf Film::displayImage(const ViewSettings& view, const std::vector<glm::vec3>* denoised) const {
+    if (!denoised) return io::displayImage(linearImage(), view);
+    return io::displayImage(io::rgbImage(*denoised, width_, height_), view);
 }
 
-std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs) {
-    std::vector<OIIO::TypeDesc> formats(aovs ? 11 : 4, OIIO::TypeDesc::HALF);
+glm::vec3 Film::meanVariance(int x, int y) const {
+    const Pixel& p = at(x, y);
+    if (p.samples < 2) return glm::vec3(0);
+    const float n = float(p.samples);
+    const glm::vec3 mean = p.meanRadiance();
+    return glm::max(glm::vec3(0), (p.radianceSquared / n - mean * mean) / (n - 1));
+}
+
+std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs, bool denoised) {
+    std::vector<OIIO::TypeDesc> formats((aovs ? 14 : 4) + (denoised ? 3 : 0), OIIO::TypeDesc::HALF);
     if (aovs) formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
     return formats;
 }
 
-OIIO::ImageBuf Film::exrImage(bool aovs) const {
-    const int channels = aovs ? 11 : 4;
+OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised) const {
+    const int channels = (aovs ? 14 : 4) + (denoised ? 3 : 0);
     OIIO::ImageSpec spec(width_, height_, channels, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A"};
     spec.alpha_channel = 3;
     if (aovs) {
-        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}) spec.channelnames.push_back(name);
+        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R", "variance.G", "variance.B"})
+            spec.channelnames.push_back(name);
         spec.z_channel = 4;
     }
+    if (denoised)
+        for (const char* name : {"noisy.R", "noisy.G", "noisy.B"}) spec.channelnames.push_back(name);
     spec.attribute("oiio:ColorSpace", "Linear");
     OIIO::ImageBuf image(spec);
     std::vector<float> values(static_cast<std::size_t>(channels));
@@ -54,7 +64,8 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
         for (int x = 0; x < width_; ++x) {
             const Pixel& p = at(x, y);
             const float n = p.samples > 0 ? float(p.samples) : 1;
-            const glm::vec3 mean = p.meanRadiance();
+            const glm::vec3 noisy = p.meanRadiance();
+            const glm::vec3 mean = denoised ? (*denoised)[std::size_t(y) * std::size_t(width_) + std::size_t(x)] : noisy;
             // A half float holds at most 65504: brighter values are stored as that, never as infinity
             // (which made `keyray compare f.exr f.exr` fail)
             values[0] = std::min(mean.x, kHalfMax);
@@ -65,11 +76,15 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
                 const float c = p.coverage > 0 ? float(p.coverage) : 1;
                 values[4] = p.coverage > 0 ? p.depth / c : kMissDepth;
                 const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
+                const glm::vec3 variance = meanVariance(x, y);
                 for (int i = 0; i < 3; ++i) {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];
+                    values[std::size_t(11 + i)] = std::min(variance[i], kHalfMax);
                 }
             }
+            if (denoised)
+                for (int i = 0; i < 3; ++i) values[std::size_t(channels - 3 + i)] = std::min(noisy[i], kHalfMax);
             image.setpixel(x, y, values.data());
         }
     return image;

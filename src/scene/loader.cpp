@@ -97,6 +97,13 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (const Node* n = map.get("filter"))
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
     if (const Node* n = map.get("exposure")) r.exposure = number(L, *n, map.path("exposure"));
+    if (const Node* n = map.get("view")) r.view = choice<ViewTransform>(L, *n, map.path("view"), "view transform", viewTransformNames());
+    if (const Node* n = map.get("look")) {
+        r.look = choice<Look>(L, *n, map.path("look"), "look", lookNames());
+        if (!lookFitsView(r.look, r.view))
+            L.fail(*n, map.path("look"), "the look " + lookName(r.look) + " is one of the filmic view's, not of " + viewTransformName(r.view));
+    }
+    if (const Node* n = map.get("denoise")) r.denoise = boolean(L, *n, map.path("denoise"));
     if (const Node* n = map.get("textures")) r.textures = boolean(L, *n, map.path("textures"));
     if (const Node* n = map.get("texture_cache_mb")) {
         r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));

@@ -16,7 +16,7 @@ using testing::Result;
 using testing::runCli;
 
 const std::vector<std::string> kTopics{"render",   "turntable", "video",       "compare", "validate",
-                                       "eval",     "plot",      "spline-demo", "help"};
+                                       "eval",     "plot",      "spline-demo", "denoise", "help"};
 
 /// A man page's no-fill text back as the terminal text it was made from.
 std::string unroff(const std::string& roff) {
@@ -69,7 +69,7 @@ TEST(Help, UnknownTopicIsAUsageErrorListingTheTopics) {
     EXPECT_EQ(unknown.out, "");
     EXPECT_EQ(unknown.err,
               "keyray help: unknown topic 'frobnicate'\n"
-              "Topics: render, turntable, video, compare, validate, eval, plot, spline-demo, help\n");
+              "Topics: render, turntable, video, compare, validate, eval, plot, spline-demo, denoise, help\n");
 }
 
 TEST(Help, ManTakesNoTopic) {

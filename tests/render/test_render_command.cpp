@@ -142,15 +142,16 @@ TEST(RenderCommand, ExrWithAovs) {
     EXPECT_EQ(file->spec().channelformat(0), OIIO::TypeDesc::HALF);
     EXPECT_EQ(file->spec().channelformat(4), OIIO::TypeDesc::FLOAT);  // depth
     EXPECT_EQ(spec.channelnames,
-              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}));
+              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R",
+                                        "variance.G", "variance.B"}));
     // The centre pixel hits the scene: alpha 1, finite depth, unit normal
-    float p[11];
-    image.getpixel(24, 16, p, 11);
+    float p[14];
+    image.getpixel(24, 16, p, 14);
     EXPECT_NEAR(p[3], 1, 1e-3);
     EXPECT_GT(p[4], 1);
     EXPECT_LT(p[4], 10);
     EXPECT_NEAR(std::sqrt(p[5] * p[5] + p[6] * p[6] + p[7] * p[7]), 1, 0.05);
-    image.getpixel(24, 0, p, 11);  // the top row sees the sky: no depth
+    image.getpixel(24, 0, p, 14);  // the top row sees the sky: no depth
     EXPECT_EQ(p[3], 0);
     EXPECT_EQ(p[4], 1e10f);
 }

@@ -47,6 +47,17 @@ render: {resolution: [320, 180], frames: [10, 20], fps: 30, spp: 4, max_bounces:
     EXPECT_DOUBLE_EQ(s.render.timeOfFrame(13), 0.1);
 }
 
+TEST(Loader, ViewTransformLookAndDenoise) {
+    const SceneDesc s = parse("keyray: 1\nrender: {view: filmic, look: low-contrast, denoise: true}\n");
+    EXPECT_EQ(s.render.view, ViewTransform::Filmic);
+    EXPECT_EQ(s.render.look, Look::LowContrast);
+    EXPECT_TRUE(s.render.denoise);
+    const SceneDesc defaults = parse("keyray: 1\n");
+    EXPECT_EQ(defaults.render.view, ViewTransform::Standard);
+    EXPECT_EQ(defaults.render.look, Look::None);
+    EXPECT_FALSE(defaults.render.denoise);
+}
+
 TEST(Loader, ResolutionAsTheCommandLineWritesIt) {
     // WIDTHxHEIGHT, as --resolution takes it, read by the same parser (keyray::parseWidthHeight)
     const SceneDesc s = parse("keyray: 1\nrender: {resolution: 480x270, frames: 7}\n");

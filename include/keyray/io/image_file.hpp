@@ -3,7 +3,11 @@
 /// Writing image files so that a final file exists only when it is whole (see atomic_file.hpp), and
 /// reading back the metadata keyray records in its frames.
 
+#include <keyray/core/view_transform.hpp>
+
 #include <OpenImageIO/imagebuf.h>
+
+#include <glm/vec3.hpp>
 
 #include <map>
 #include <string>
@@ -20,6 +24,14 @@ namespace keyray::io {
 void writeImageAtomically(const OIIO::ImageBuf& image, const std::string& path, OIIO::TypeDesc pixelType,
                           const std::vector<OIIO::TypeDesc>& channelFormats = {},
                           const std::map<std::string, std::string>& metadata = {});
+
+/// The 8-bit display image of a linear RGB image (its first three channels): each pixel through the view
+/// transform of \p view, then quantised with the position-hashed triangular dither (quantiseDithered),
+/// tagged sRGB. Deterministic: the same pixels give the same bytes on any machine and thread count.
+OIIO::ImageBuf displayImage(const OIIO::ImageBuf& linear, const ViewSettings& view);
+
+/// A float RGB image of \p width x \p height from \p rgb, row by row from the top.
+OIIO::ImageBuf rgbImage(const std::vector<glm::vec3>& rgb, int width, int height);
 
 /// Creates the folder that will hold \p path, if missing. Throws keyray::Error (CannotCreate).
 void createParentFolder(const std::string& path);

@@ -5,6 +5,8 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <keyray/core/view_transform.hpp>
+
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -19,6 +21,7 @@ struct Pixel {
     std::uint32_t coverage = 0;  ///< samples whose camera ray hit a surface
     float depth = 0;     ///< sum of camera-space depth over covering samples
     glm::vec3 normal{0}, albedo{0};
+    glm::vec3 radianceSquared{0};  ///< sum of the squared samples: the variance estimate the denoiser needs
     /// Every kFlush samples the float sum moves here, so that millions of samples still add up (a float
     /// sum of 20 M samples of 0.3 came out 0.37)
     glm::dvec3 radianceFlushed{0};
@@ -26,6 +29,7 @@ struct Pixel {
 
     void addRadiance(const glm::vec3& l) {
         radiance += l;
+        radianceSquared += l * l;
         if (++samples % kFlush == 0) {
             radianceFlushed += glm::dvec3(radiance);
             radiance = glm::vec3(0);
@@ -45,7 +49,7 @@ public:
     /// About the most memory a frame of this size takes at once: the film, and the float images made
     /// from it to write a PNG or EXR.
     static std::size_t bytesNeeded(int width, int height, bool aovs) {
-        const std::size_t images = (aovs ? 11 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
+        const std::size_t images = (aovs ? 14 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
         return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
     }
     int width() const { return width_; }
@@ -55,13 +59,17 @@ public:
 
     /// Mean linear radiance, RGB float.
     OIIO::ImageBuf linearImage() const;
-    /// 8-bit-ready display image: radiance x 2^exposure, then the sRGB transfer curve, clipped to [0, 1].
-    OIIO::ImageBuf displayImage(double exposure) const;
+    /// The 8-bit display image: the mean radiance (or \p denoised, width x height linear RGB) through the
+    /// view transform, dithered (io::displayImage).
+    OIIO::ImageBuf displayImage(const ViewSettings& view, const std::vector<glm::vec3>* denoised = nullptr) const;
     /// R, G, B, A (coverage) and, with aovs, Z (camera depth; kMissDepth where nothing was hit), N.X N.Y
-    /// N.Z (world normal) and albedo.R/G/B, all linear.
-    OIIO::ImageBuf exrImage(bool aovs) const;
+    /// N.Z (world normal), albedo.R/G/B and variance.R/G/B (of the mean radiance), all linear. With
+    /// \p denoised, R, G, B are those values and the mean radiance follows as noisy.R/G/B.
+    OIIO::ImageBuf exrImage(bool aovs, const std::vector<glm::vec3>* denoised = nullptr) const;
     /// The file formats of exrImage's channels: half floats, but a 32-bit float depth.
-    static std::vector<OIIO::TypeDesc> exrChannelFormats(bool aovs);
+    static std::vector<OIIO::TypeDesc> exrChannelFormats(bool aovs, bool denoised = false);
+    /// The variance of a pixel's mean radiance, per channel, from its samples (0 below two samples).
+    glm::vec3 meanVariance(int x, int y) const;
     /// The depth of a pixel where nothing was hit: finite (Blender's convention), so that comparisons,
     /// which fail on infinities, still work.
     static constexpr float kMissDepth = 1e10f;

@@ -5,6 +5,7 @@
 
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
+#include <keyray/core/view_transform.hpp>
 #include <keyray/environments/registry.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
@@ -45,6 +46,11 @@ struct RenderSettings {
     PixelFilter filter = PixelFilter::Gaussian;
     /// Exposure in stops, applied before the PNG tone curve.
     double exposure = 0;
+    /// The view transform and look of 8-bit output (PNG, video); EXR stays scene-linear.
+    ViewTransform view = ViewTransform::Standard;
+    Look look = Look::None;
+    /// Denoise the beauty pass (the noisy one is kept in EXR as the noisy.R/G/B layer).
+    bool denoise = false;
     /// Image textures on (false: every material keeps its factors, as if untextured).
     bool textures = true;
     /// The texture cache's limit in MiB: tiles beyond it are dropped and read again when needed.

@@ -1,0 +1,2 @@
+keyray: 1
+render: {view: agx, look: high-contrast}
