@@ -95,12 +95,15 @@ double columnMean(const std::vector<glm::vec3>& image, int width, int height, in
 
 TEST(Denoise, EdgesInTheAlbedoArePreserved) {
     // The colours differ by less than their claimed noise: only the albedo knows the edge. With the
-    // albedo edge the columns beside it keep their levels; without it (the control) they blur.
+    // albedo edge the columns beside it keep their levels (to 8 % of the step: a pixel on an edge takes
+    // a little of the other side, Rousselle et al.'s gradient tolerance); without it (the control) they
+    // blur by more than 30 %.
     const auto denoiser = makeDenoiser("nlm");
     const DenoiseFrame withEdge = levels(false, 0, kAlbedoEdge), without = levels(false, 0, kNoEdge);
     const std::vector<glm::vec3> kept = denoiser->denoise({&withEdge}, 0), blurred = denoiser->denoise({&without}, 0);
-    EXPECT_NEAR(columnMean(kept, 40, 40, 19), 0.4, 0.002);
-    EXPECT_NEAR(columnMean(kept, 40, 40, 20), 0.5, 0.002);
+    EXPECT_NEAR(columnMean(kept, 40, 40, 19), 0.4, 0.008);
+    EXPECT_NEAR(columnMean(kept, 40, 40, 20), 0.5, 0.008);
+    EXPECT_NEAR(columnMean(kept, 40, 40, 17), 0.4, 0.001);  // two pixels in, no leak at all
     EXPECT_GT(columnMean(blurred, 40, 40, 19), 0.43);
     EXPECT_LT(columnMean(blurred, 40, 40, 20), 0.47);
     // With the noise itself: lower away from the edge
@@ -121,8 +124,9 @@ TEST(Denoise, NormalAndDepthEdgesArePreserved) {
     });
     for (const DenoiseFrame* f : {&normals, &depths}) {
         const std::vector<glm::vec3> out = makeDenoiser("nlm")->denoise({f}, 0);
-        EXPECT_NEAR(columnMean(out, 40, 40, 19), 0.4, 0.002);
-        EXPECT_NEAR(columnMean(out, 40, 40, 20), 0.5, 0.002);
+        EXPECT_NEAR(columnMean(out, 40, 40, 19), 0.4, 0.008);
+        EXPECT_NEAR(columnMean(out, 40, 40, 20), 0.5, 0.008);
+        EXPECT_NEAR(columnMean(out, 40, 40, 17), 0.4, 0.001);
     }
 }
 

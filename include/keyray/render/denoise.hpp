@@ -4,7 +4,8 @@
 /// depth) and a per-pixel variance estimate. One interface, `Denoiser`, with a backend name: keyray has
 /// `nlm`, non-local means with feature buffers (Rousselle, Knaus and Zwicker, "Robust denoising using
 /// feature and color information", 2013: the colour weight of Rousselle et al. 2012's variance-
-/// normalised patch distance, and a cross-bilateral feature weight, the smaller of the two), the method
+/// normalised patch distance, and a cross-bilateral feature weight normalised by the feature's gradient,
+/// the smaller of the two), the method
 /// Cycles shipped before it adopted Intel Open Image Denoise. An OIDN backend would be a second class
 /// behind the same interface where that library exists (Debian 12 has no package of it).
 ///
@@ -44,11 +45,12 @@ struct DenoiseFrame {
 /// The film's mean radiance, its variance and its first-hit features.
 DenoiseFrame denoiseFrame(const Film& film);
 
-/// The parameters of the NL-means backend (the defaults are Rousselle et al.'s and Cycles').
+/// The parameters of the NL-means backend: the window and patch are Rousselle et al.'s and Cycles'; k
+/// (0.45 in the paper) was chosen among 0.45, 0.7 and 0.9 on the two frames of docs/PERFORMANCE.md.
 struct NlmSettings {
     int radius = 7;        ///< the search window, (2 radius + 1)^2 pixels in each frame
     int patchRadius = 3;   ///< the patches compared, (2 patchRadius + 1)^2 pixels
-    float k = 0.45f;       ///< colour sensitivity: larger smooths more
+    float k = 0.7f;        ///< colour sensitivity: larger smooths more
     float albedoSigma = 0.05f, normalSigma = 0.3f;
     float depthSigma = 0.1f;  ///< relative to the pixel's depth
 };
