@@ -27,6 +27,8 @@ struct VideoCommandOptions {
     double fps = 0;
     int crf = 18;
     bool quiet = false;
+    std::string view, look;  ///< for EXR frames; a scene's frames use its own render.view
+    double exposure = std::nan("");
 };
 
 struct TurntableCommandOptions {
@@ -73,11 +75,14 @@ Command addVideo(CLI::App& app) {
     command->add_option("-o,--output", o->output, "The video: .mp4, .mov, .mkv (H.264, yuv420p) or .gif")->required();
     command->add_option("--fps", o->fps, "Frames per second (default: the scene's, or 24)")->check(CLI::Range(0.1, 1000.0));
     command->add_option("--crf", o->crf, "H.264 quality, 0 (lossless) to 51")->check(CLI::Range(0, 51))->capture_default_str();
+    addViewOptions(*command, o->view, o->look, o->exposure);
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
                 double fps = o->fps > 0 ? o->fps : 24;
                 if (!isScene(o->input)) {
-                    return report(io::encodeVideo(o->input, o->output, videoOptions(fps, o->crf)), o->output, fps, o->quiet, err);
+                    io::VideoOptions options = videoOptions(fps, o->crf);
+                    options.view = viewSettings(scene::RenderSettings{}, o->view, o->look, o->exposure);
+                    return report(io::encodeVideo(o->input, o->output, options), o->output, fps, o->quiet, err);
                 }
                 // A scene: check that the video can be made before rendering anything, render what is
                 // missing, then encode exactly the scene's frames (not others that match its pattern)
@@ -85,11 +90,16 @@ Command addVideo(CLI::App& app) {
                 const scene::SceneDesc scene = scene::loadScene(o->input);
                 RenderOptions render;
                 render.quiet = o->quiet;
+                render.view = o->view;
+                render.look = o->look;
+                render.exposure = o->exposure;
                 const int code = renderFrames(scene, render, out, err);
                 if (code != kExitOk) return code;
                 if (o->fps <= 0) fps = scene.render.fps;
+                io::VideoOptions options = videoOptions(fps, o->crf);
+                options.view = viewSettings(scene.render, o->view, o->look, o->exposure);
                 const io::VideoResult result = io::encodeVideo(scene.render.output, scene.render.firstFrame, scene.render.lastFrame,
-                                                               o->output, videoOptions(fps, o->crf));
+                                                               o->output, options);
                 return report(result, o->output, fps, o->quiet, err);
             }};
 }

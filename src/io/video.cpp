@@ -311,7 +311,20 @@ VideoResult encodeFrames(const std::string& label, int first, int last, const st
     const PrivateFolder work;
     const std::string report = work.file("progress");
     const int count = last - first + 1;
-    std::vector<std::string> args = ffmpegArguments(naming.ffmpegPattern(), first, count, temporary, options);
+    // Scene-linear frames (EXR, HDR) go through the view transform into 8-bit PNGs first: ffmpeg would
+    // take their linear values for display values
+    std::string input = naming.ffmpegPattern();
+    if (const std::string frameExt = lowerExtension(chosen.begin()->second); frameExt == ".exr" || frameExt == ".hdr") {
+        input = work.file("frame_%09d.png");
+        for (const auto& [frame, file] : chosen) {
+            FloatImage linear = readFloatRgb(file);
+            const OIIO::ImageBuf image(OIIO::ImageSpec(linear.width, linear.height, 3, OIIO::TypeDesc::FLOAT), linear.rgb.data());
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%09d.png", frame);
+            writeImageAtomically(displayImage(image, options.view), work.file(name), OIIO::TypeDesc::UINT8);
+        }
+    }
+    std::vector<std::string> args = ffmpegArguments(input, first, count, temporary, options);
     args.insert(args.begin() + 4, {"-progress", report});
     std::string errors;
     int status = 0;

@@ -2,6 +2,7 @@
 
 #include "cli_runner.hpp"
 
+#include <keyray/core/color.hpp>
 #include <keyray/io/image_file.hpp>
 #include <keyray/io/video.hpp>
 
@@ -346,6 +347,34 @@ TEST(Video, AMissingEncoderIsRefusedBeforeAnyFrameIsRendered) {
     EXPECT_EQ(gif.code, kExitUnavailable);
     EXPECT_EQ(gif.err, fake + " has no gif encoder, needed for .gif (Debian's ffmpeg package has it)\n");
     EXPECT_FALSE(fs::exists(dir.file("seq")));
+}
+
+}  // namespace
+}  // namespace keyray::cli
+
+namespace keyray::cli {
+namespace {
+
+TEST(Video, ExrFramesGoThroughTheViewTransform) {
+    if (!haveFfmpeg()) GTEST_SKIP() << "ffmpeg/ffprobe not installed (apt-get install ffmpeg): video not checked";
+    // Flat linear frames of 0.18: the video's pixels are the view's display value of 0.18, not 0.18 itself
+    TempFolder dir("video-exr");
+    for (int f = 1; f <= 2; ++f) {
+        OIIO::ImageBuf image(OIIO::ImageSpec(32, 16, 3, OIIO::TypeDesc::FLOAT));
+        const float grey[3] = {0.18f, 0.18f, 0.18f};
+        OIIO::ImageBufAlgo::fill(image, grey);
+        io::writeImageAtomically(image, dir.file("seq/f_000" + std::to_string(f) + ".exr"), OIIO::TypeDesc::HALF);
+    }
+    // (standard would be 0.4613: the two differ by 10 steps)
+    for (const auto& [view, expected] : std::vector<std::pair<std::string, float>>{{"filmic", 0.5002f}}) {
+        const auto r = runCli({"video", dir.file("seq/f_####.exr"), "-o", dir.file(view + ".mp4"), "--view", view, "--quiet"});
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_EQ(probe(dir.file(view + ".mp4")).frames, 2);
+        std::system(("ffmpeg -loglevel error -y -i '" + dir.file(view + ".mp4") + "' -frames:v 1 '" + dir.file(view + "_1.png") + "'").c_str());
+        const io::FloatImage first = io::readFloatRgb(dir.file(view + "_1.png"));
+        // read back as linear: compare in display values; H.264's yuv420p rounding is a step or two
+        EXPECT_NEAR(linearToSrgb(first.rgb[3 * (8 * 32 + 16) + 1]), expected, 3.0f / 255) << view;
+    }
 }
 
 }  // namespace

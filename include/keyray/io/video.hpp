@@ -3,6 +3,8 @@
 /// Encoding a frame sequence into a video with ffmpeg, run as a subprocess with an argument vector
 /// (never a shell string).
 
+#include <keyray/core/view_transform.hpp>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -12,6 +14,7 @@ namespace keyray::io {
 struct VideoOptions {
     double fps = 24;
     int crf = 18;  ///< H.264 quality: 0 lossless, 18 visually lossless, 23 ffmpeg's default
+    ViewSettings view;  ///< how scene-linear frames (EXR, HDR) become the video's 8-bit frames
 };
 
 struct VideoResult {
