@@ -10,6 +10,7 @@
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/turntable.hpp>
 
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,8 @@ struct VideoCommandOptions {
     double fps = 0;
     int crf = 18;
     bool quiet = false;
+    std::string view, look;  ///< for EXR frames; a scene's frames use its own render.view
+    double exposure = std::nan("");
 };
 
 struct TurntableCommandOptions {
@@ -33,6 +36,9 @@ struct TurntableCommandOptions {
     double seconds = 4, fps = 30;
     int spp = 32;
     bool quiet = false;
+    bool denoise = false;
+    std::string view, look;
+    double exposure = std::nan("");
 };
 
 bool isScene(const std::string& path) {
@@ -69,11 +75,14 @@ Command addVideo(CLI::App& app) {
     command->add_option("-o,--output", o->output, "The video: .mp4, .mov, .mkv (H.264, yuv420p) or .gif")->required();
     command->add_option("--fps", o->fps, "Frames per second (default: the scene's, or 24)")->check(CLI::Range(0.1, 1000.0));
     command->add_option("--crf", o->crf, "H.264 quality, 0 (lossless) to 51")->check(CLI::Range(0, 51))->capture_default_str();
+    addViewOptions(*command, o->view, o->look, o->exposure);
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
                 double fps = o->fps > 0 ? o->fps : 24;
                 if (!isScene(o->input)) {
-                    return report(io::encodeVideo(o->input, o->output, videoOptions(fps, o->crf)), o->output, fps, o->quiet, err);
+                    io::VideoOptions options = videoOptions(fps, o->crf);
+                    options.view = viewSettings(scene::RenderSettings{}, o->view, o->look, o->exposure);
+                    return report(io::encodeVideo(o->input, o->output, options), o->output, fps, o->quiet, err);
                 }
                 // A scene: check that the video can be made before rendering anything, render what is
                 // missing, then encode exactly the scene's frames (not others that match its pattern)
@@ -81,11 +90,16 @@ Command addVideo(CLI::App& app) {
                 const scene::SceneDesc scene = scene::loadScene(o->input);
                 RenderOptions render;
                 render.quiet = o->quiet;
+                render.view = o->view;
+                render.look = o->look;
+                render.exposure = o->exposure;
                 const int code = renderFrames(scene, render, out, err);
                 if (code != kExitOk) return code;
                 if (o->fps <= 0) fps = scene.render.fps;
+                io::VideoOptions options = videoOptions(fps, o->crf);
+                options.view = viewSettings(scene.render, o->view, o->look, o->exposure);
                 const io::VideoResult result = io::encodeVideo(scene.render.output, scene.render.firstFrame, scene.render.lastFrame,
-                                                               o->output, videoOptions(fps, o->crf));
+                                                               o->output, options);
                 return report(result, o->output, fps, o->quiet, err);
             }};
 }
@@ -107,6 +121,8 @@ Command addTurntable(CLI::App& app) {
     command->add_option("--hdri", o->hdri,
                         "Light the model by this equirectangular HDR map (.exr, .hdr; e.g. scenes/hdri/studio.exr), seen behind "
                         "it, instead of the built-in studio");
+    command->add_flag("--denoise", o->denoise, "Denoise every frame (NL-means with the albedo, normal and depth features)");
+    addViewOptions(*command, o->view, o->look, o->exposure);
     command->add_flag("--quiet", o->quiet, "Print errors only");
     return {command, [o](std::ostream& out, std::ostream& err) {
                 // Everything that can fail before the frames are rendered fails first
@@ -143,6 +159,10 @@ Command addTurntable(CLI::App& app) {
                 const scene::SceneDesc scene = scene::parseScene(yaml, "turntable.yaml", "");
                 RenderOptions render;
                 render.quiet = o->quiet;
+                render.denoise = o->denoise;
+                render.view = o->view;
+                render.look = o->look;
+                render.exposure = o->exposure;
                 // The folder is this turntable's own: its frames are re-rendered (identically: fixed seed)
                 render.overwrite = true;
                 const int code = renderFrames(scene, render, out, err);
