@@ -173,13 +173,15 @@ if(KEYRAY_BUILD_TESTS)
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
     tests/render/test_pbr.cpp
-    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp)
+    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp
+    tests/render/test_motion.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured)
+  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured
+      motion_transform motion_camera dof)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()

@@ -41,6 +41,7 @@ struct RenderOptions {
     /// --progress style name ("" chooses by terminal) and the --log-json file ("" for none)
     std::string progress, logJson;
     bool noTextures = false;
+    std::string shutter;  ///< --shutter (empty: the scene's render.shutter)
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

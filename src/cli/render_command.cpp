@@ -211,6 +211,7 @@ Command addRender(CLI::App& app) {
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
+    c->add_option("--shutter", o->shutter, "Motion blur: shutter length in frames, centred (0.5), placed (0.5:start, 0.5:end) or OPEN,CLOSE (-0.25,0.25); 0: off (default: the scene's render.shutter)");
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(CLI::PositiveNumber);
@@ -229,6 +230,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.fixedNoise = options.fixedNoise;
     settings.noTextures = options.noTextures;
     settings.embreeIsa = options.embreeIsa;
+    if (!options.shutter.empty()) settings.shutter = scene::parseShutter(options.shutter);
     if (!options.resolution.empty()) {
         const Resolution size = parseResolution(options.resolution);
         settings.width = size.width;
@@ -314,6 +316,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     inputs.fixedNoise = options.fixedNoise;
     inputs.noTextures = options.noTextures;
     inputs.embreeIsa = options.embreeIsa;
+    if (settings.shutter) inputs.shutter = formatNumber(settings.shutter->open) + "," + formatNumber(settings.shutter->close);
     const std::string sceneHash = sceneContentHash(scene);
     std::vector<PlannedFrame> plan;
     for (const int frame : frames) {
@@ -396,7 +399,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats)
         out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
             << count(renderer->renderScene().prototypeCount(), "shape", "shapes") << "\n"
-            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
+            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms,embree_mib,moving,motion_steps\n";
 
     for (std::size_t i = 0; i < todo.size(); ++i) {
         const int frame = todo[i];
@@ -442,7 +445,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
             out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
                 << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
                 << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
-                << ',' << record.writeSeconds * 1e3 << '\n';
+                << ',' << record.writeSeconds * 1e3 << ',' << double(stats.embreeBytes) / (1024.0 * 1024.0) << ','
+                << stats.movingInstances << ',' << stats.motionSteps << '\n';
         // A signal that came while the frame was written: the frame is whole and in place, stop now
         if (const int signal = stopSignal()) return finish(stoppedBySignal(signal, "after frame " + std::to_string(frame), rendered, err));
         if (const int signal = finishSignal(); signal && i + 1 < todo.size()) {

@@ -33,18 +33,18 @@ OIIO::ImageBuf Film::displayImage(double exposure) const {
 }
 
 std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs) {
-    std::vector<OIIO::TypeDesc> formats(aovs ? 11 : 4, OIIO::TypeDesc::HALF);
+    std::vector<OIIO::TypeDesc> formats(aovs ? kAovChannels : 4, OIIO::TypeDesc::HALF);
     if (aovs) formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
     return formats;
 }
 
 OIIO::ImageBuf Film::exrImage(bool aovs) const {
-    const int channels = aovs ? 11 : 4;
+    const int channels = aovs ? kAovChannels : 4;
     OIIO::ImageSpec spec(width_, height_, channels, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A"};
     spec.alpha_channel = 3;
     if (aovs) {
-        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}) spec.channelnames.push_back(name);
+        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "motion.X", "motion.Y"}) spec.channelnames.push_back(name);
         spec.z_channel = 4;
     }
     spec.attribute("oiio:ColorSpace", "Linear");
@@ -69,6 +69,8 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];
                 }
+                values[11] = std::clamp(p.motion.x / c, -kHalfMax, kHalfMax);
+                values[12] = std::clamp(p.motion.y / c, -kHalfMax, kHalfMax);
             }
             image.setpixel(x, y, values.data());
         }

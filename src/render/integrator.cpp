@@ -26,7 +26,7 @@ glm::vec3 offset(const glm::vec3& p, const glm::vec3& n, const glm::vec3& w) {
 }  // namespace
 
 glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
-                               const PrimaryHit* primary) const {
+                               const PrimaryHit* primary, float time) const {
     const glm::vec3 nan(std::numeric_limits<float>::quiet_NaN());
     glm::vec3 result(0), throughput(1);
     bool specularBounce = true;  // the camera ray counts as specular: emitters seen directly get full weight
@@ -41,7 +41,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
             found = primary->found;
             if (found) hit = primary->hit;
         } else {
-            found = scene_.intersect(origin, direction, kInfinity, hit, depth == 0);
+            found = scene_.intersect(origin, direction, kInfinity, hit, depth == 0, time);
         }
         (depth == 0 ? counts.camera : counts.bounce) += 1;
 
@@ -65,7 +65,9 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         }
         if (depth > maxBounces_) break;  // the ray was traced for its emitter hit only
 
-        scene::MaterialState material = frame_.objects[std::size_t(instance.object)].material;
+        scene::MaterialState material = shutterScene_ ? scene::evaluateMaterial(shutterScene_->objects[std::size_t(instance.object)].material,
+                                                                                shutterOpen_ + (shutterClose_ - shutterOpen_) * double(time))
+                                                      : frame_.objects[std::size_t(instance.object)].material;
         if (textures_ && textures_->textured(instance.object)) {
             glm::vec3 dpdx, dpdy;
             footprint_->at(hit.position, hit.geometricNormal, dpdx, dpdy);
@@ -98,8 +100,8 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
                 const glm::vec3 shadowOrigin = offset(hit.position, ng, ls.wi);
                 if (!finite(shadowOrigin) || !finite(ls.wi)) continue;
                 ++counts.shadow;
-                const bool visible = ls.instance >= 0 ? scene_.reaches(shadowOrigin, ls.wi, ls.distance, unsigned(ls.instance), ls.primitive)
-                                                      : !scene_.occluded(shadowOrigin, ls.wi, std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f));
+                const bool visible = ls.instance >= 0 ? scene_.reaches(shadowOrigin, ls.wi, ls.distance, unsigned(ls.instance), ls.primitive, time)
+                                                      : !scene_.occluded(shadowOrigin, ls.wi, std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f), time);
                 if (visible) {
                     KEYRAY_DCHECK_MSG(std::fabs(glm::length(ls.wi) - 1) < 1e-3f, "light sample direction not normalised");
                     const float weight = ls.delta ? 1 : powerHeuristic(ls.pdf, bsdf.pdf(woLocal, wiLocal));

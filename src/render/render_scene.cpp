@@ -5,6 +5,8 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +14,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <optional>
 
 namespace keyray::render {
@@ -32,6 +35,87 @@ scene::ShapeDesc unitSphere() {
     sphere.radius = 1;
     return scene::ShapeDesc{sphere};
 }
+
+/// A transform as Embree's quaternion decomposition takes it: translation x rotation x an upper
+/// triangular matrix (scale and skew). Interpolating the parts (the rotation by slerp) turns an object
+/// along an arc where interpolating matrices would shrink it along the chord.
+struct Decomposed {
+    glm::dvec3 translation{0};
+    glm::dquat rotation{1, 0, 0, 0};
+    glm::dmat3 upper{1.0};  ///< column-major, zero below the diagonal
+};
+
+/// The decomposition of \p m (QR by Gram-Schmidt, a mirror kept as a negative z scale), or nullopt when
+/// its linear part is degenerate.
+std::optional<Decomposed> decompose(const glm::dmat4& m) {
+    const glm::dvec3 a0(m[0]), a1(m[1]), a2(m[2]);
+    const double r00 = glm::length(a0);
+    if (!(r00 > 1e-30)) return std::nullopt;
+    const glm::dvec3 q0 = a0 / r00;
+    const double r01 = glm::dot(q0, a1);
+    const glm::dvec3 u1 = a1 - r01 * q0;
+    const double r11 = glm::length(u1);
+    if (!(r11 > 1e-30 * r00)) return std::nullopt;
+    const glm::dvec3 q1 = u1 / r11;
+    const double r02 = glm::dot(q0, a2), r12 = glm::dot(q1, a2);
+    const glm::dvec3 u2 = a2 - r02 * q0 - r12 * q1;
+    double r22 = glm::length(u2);
+    if (!(r22 > 1e-30 * r00)) return std::nullopt;
+    glm::dvec3 q2 = u2 / r22;
+    if (glm::dot(glm::cross(q0, q1), q2) < 0) {
+        q2 = -q2;
+        r22 = -r22;
+    }
+    Decomposed d;
+    d.translation = glm::dvec3(m[3]);
+    d.rotation = glm::normalize(glm::quat_cast(glm::dmat3(q0, q1, q2)));
+    d.upper = glm::dmat3(0.0);
+    d.upper[0][0] = r00;
+    d.upper[1][0] = r01;
+    d.upper[1][1] = r11;
+    d.upper[2][0] = r02;
+    d.upper[2][1] = r12;
+    d.upper[2][2] = r22;
+    return d;
+}
+
+glm::dmat4 compose(const Decomposed& d) {
+    glm::dmat4 m(glm::mat3_cast(d.rotation) * d.upper);
+    m[3] = glm::dvec4(d.translation, 1);
+    return m;
+}
+
+/// What Embree interpolates between two steps (lerp, and slerp the shortest way), at fraction \p f.
+Decomposed interpolate(const Decomposed& a, const Decomposed& b, double f) {
+    Decomposed d;
+    d.translation = glm::mix(a.translation, b.translation, f);
+    d.rotation = glm::slerp(a.rotation, b.rotation, f);
+    d.upper = a.upper + (b.upper - a.upper) * f;
+    return d;
+}
+
+RTCQuaternionDecomposition toEmbree(const Decomposed& d) {
+    RTCQuaternionDecomposition q;
+    rtcInitQuaternionDecomposition(&q);
+    rtcQuaternionDecompositionSetScale(&q, float(d.upper[0][0]), float(d.upper[1][1]), float(d.upper[2][2]));
+    rtcQuaternionDecompositionSetSkew(&q, float(d.upper[1][0]), float(d.upper[2][0]), float(d.upper[2][1]));
+    rtcQuaternionDecompositionSetQuaternion(&q, float(d.rotation.w), float(d.rotation.x), float(d.rotation.y), float(d.rotation.z));
+    rtcQuaternionDecompositionSetTranslation(&q, float(d.translation.x), float(d.translation.y), float(d.translation.z));
+    return q;
+}
+
+/// How far apart two transforms put a shape of bounding radius r about its origin: the largest distance
+/// between the images of its centre and of the three axis points at distance r.
+double transformDistance(const glm::dmat4& a, const glm::dmat4& b, double r) {
+    double d = glm::length(glm::dvec3(a[3] - b[3]));
+    for (int axis = 0; axis < 3; ++axis) d = std::max(d, glm::length(glm::dvec3(a[3] - b[3]) + r * glm::dvec3(a[axis] - b[axis])));
+    return d;
+}
+
+/// `motion_steps: auto` refines until the interpolated motion strays from the true one by at most this
+/// fraction of the object's size anywhere between two steps (checked at the midpoints)
+constexpr double kAutoMotionTolerance = 0.01;
+constexpr int kAutoMaxMotionSteps = 33;
 
 /// A ray from origin along direction for t in (0, tfar), with no hit yet
 RTCRayHit rayHit(const glm::vec3& origin, const glm::vec3& direction, float tfar) {
@@ -75,6 +159,15 @@ std::optional<scene::ShapeDesc> areaLightShape(const scene::LightDesc& light) {
 EmbreeDevice::EmbreeDevice(const std::string& config) : device_(rtcNewDevice(config.empty() ? nullptr : config.c_str())) {
     if (!device_) throw Error(ErrorKind::Internal, "Embree: cannot create a device (error " + std::to_string(rtcGetDeviceError(nullptr)) + ")");
     rtcSetDeviceErrorFunction(device_, &EmbreeDevice::onError, this);
+    rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::onMemory, this);
+}
+
+bool EmbreeDevice::onMemory(void* self, ssize_t bytes, bool /*post*/) {
+    auto* device = static_cast<EmbreeDevice*>(self);
+    const std::int64_t now = device->bytes_ += std::int64_t(bytes);
+    std::int64_t peak = device->peak_;
+    while (now > peak && !device->peak_.compare_exchange_weak(peak, now)) {}
+    return true;
 }
 
 EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
@@ -145,7 +238,7 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
     return int(prototypes_.size() - 1);
 }
 
-RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device) {
+RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : device_(device), scene_(scene) {
     const auto start = std::chrono::steady_clock::now();
     for (const scene::ObjectDesc& object : scene.objects)
         if (object.material.textures.alpha.mode != scene::AlphaMode::Opaque) alphaFilters_ = true;
@@ -185,18 +278,93 @@ RenderScene::~RenderScene() {
     for (RTCScene s : prototypeScenes_) rtcReleaseScene(s);
 }
 
-void RenderScene::setTransform(std::size_t index, const glm::dmat4& worldFromObject) {
-    Instance& instance = instances_[index];
+namespace {
+
+void setInstanceFields(Instance& instance, const glm::dmat4& worldFromObject) {
     instance.worldFromObject = glm::mat4(worldFromObject);
     instance.objectFromWorld = glm::mat4(glm::inverse(worldFromObject));
     const glm::dmat3 linear(worldFromObject);
     instance.normalFromObject = glm::mat3(glm::inverseTranspose(linear));
     instance.determinant = float(glm::determinant(linear));
+}
+
+}  // namespace
+
+void RenderScene::setTransform(std::size_t index, const glm::dmat4& worldFromObject) {
+    Instance& instance = instances_[index];
+    setInstanceFields(instance, worldFromObject);
     rtcSetGeometryTransform(instanceGeometries_[index], 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &instance.worldFromObject[0][0]);
 }
 
-UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
+void RenderScene::setMotion(std::size_t index, const std::vector<glm::dmat4>& steps) {
+    RTCGeometry geometry = instanceGeometries_[index];
+    rtcSetGeometryTimeStepCount(geometry, unsigned(std::max<std::size_t>(steps.size(), 1)));
+    instances_[index].motionSteps = int(std::max<std::size_t>(steps.size(), 1));
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+        const RTCQuaternionDecomposition q = toEmbree(*decompose(steps[k]));
+        rtcSetGeometryTransformQuaternion(geometry, unsigned(k), &q);
+    }
+}
+
+std::int64_t RenderScene::embreeBytes() const { return device_.bytes(); }
+
+glm::mat4 RenderScene::worldFromObjectAt(unsigned index, float time) const {
+    if (instances_[index].motionSteps <= 1) return instances_[index].worldFromObject;
+    glm::mat4 m;
+    rtcGetGeometryTransform(instanceGeometries_[index], time, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, glm::value_ptr(m));
+    return m;
+}
+
+UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) { return updateInstances(frame, nullptr); }
+
+UpdateStats RenderScene::update(const scene::FrameSnapshot& frame, const ShutterTimes& shutter) { return updateInstances(frame, &shutter); }
+
+UpdateStats RenderScene::updateInstances(const scene::FrameSnapshot& frame, const ShutterTimes* shutter) {
     UpdateStats stats;
+    // With the shutter open: world transforms at the shutter's times, each time evaluated once
+    std::map<double, std::vector<glm::dmat4>> worldAt;
+    auto transformAt = [&](std::size_t object, double time) -> const glm::dmat4& {
+        auto found = worldAt.find(time);
+        if (found == worldAt.end()) found = worldAt.emplace(time, scene::worldTransforms(scene_, time)).first;
+        return found->second[object];
+    };
+    // An object's transforms at n evenly spaced times across the shutter
+    auto stepsOf = [&](std::size_t object, int n) {
+        std::vector<glm::dmat4> steps;
+        for (int k = 0; k < n; ++k) steps.push_back(transformAt(object, shutter->open + (shutter->close - shutter->open) * double(k) / double(n - 1)));
+        return steps;
+    };
+    // The motion of object \p object (instance \p i) across the shutter: empty when it does not move (or
+    // turns degenerate inside it), else its transforms at the steps
+    auto motionOf = [&](std::size_t i, std::size_t object) -> std::vector<glm::dmat4> {
+        std::vector<glm::dmat4> steps = stepsOf(object, shutter->steps > 0 ? shutter->steps : 2);
+        const glm::dmat4& middle = transformAt(object, (shutter->open + shutter->close) / 2);
+        if (std::all_of(steps.begin(), steps.end(), [&](const glm::dmat4& m) { return m == middle; })) return {};
+        auto decomposable = [](const std::vector<glm::dmat4>& list) {
+            return std::all_of(list.begin(), list.end(), [](const glm::dmat4& m) { return decompose(m).has_value(); });
+        };
+        if (shutter->steps > 0) return decomposable(steps) ? steps : std::vector<glm::dmat4>{};
+        // auto: double the steps until the midpoints of every interval are where Embree would put them
+        const Prototype& p = prototypes_[std::size_t(instances_[i].prototype)];
+        double radius = p.sphere ? double(p.radius) : 0;
+        for (const glm::vec3& v : p.mesh.positions) radius = std::max(radius, double(glm::length(v)));
+        for (;;) {
+            if (!decomposable(steps)) return {};
+            const int n = int(steps.size());
+            if (n >= kAutoMaxMotionSteps) return steps;
+            double worst = 0, size = 0;
+            for (int k = 0; k + 1 < n; ++k) {
+                const double t = shutter->open + (shutter->close - shutter->open) * double(2 * k + 1) / double(2 * (n - 1));
+                const glm::dmat4& truth = transformAt(object, t);
+                if (!decompose(truth)) return {};
+                const glm::dmat4 guess = compose(interpolate(*decompose(steps[std::size_t(k)]), *decompose(steps[std::size_t(k) + 1]), 0.5));
+                worst = std::max(worst, transformDistance(truth, guess, radius));
+                size = std::max(size, radius * std::cbrt(std::fabs(glm::determinant(glm::dmat3(truth)))));
+            }
+            if (worst <= kAutoMotionTolerance * std::max(size, 1e-9)) return steps;
+            steps = stepsOf(object, 2 * n - 1);
+        }
+    };
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < instances_.size(); ++i) {
         Instance& instance = instances_[i];
@@ -213,9 +381,18 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
         }
         // A degenerate transform would make Embree's BVH (and our inverse) meaningless: hide it
         if (!(std::fabs(glm::determinant(glm::dmat3(transform))) > 1e-30)) visible = false;
-        const bool moved = visible && transform != lastTransforms_[i];
+        // Motion blur: a moving object gets its steps; one that stops gets its single transform back
+        const std::vector<glm::dmat4> motion = shutter && visible && instance.object >= 0 ? motionOf(i, std::size_t(instance.object)) : std::vector<glm::dmat4>{};
+        if (!motion.empty()) {
+            setInstanceFields(instance, transform);
+            setMotion(i, motion);
+            lastTransforms_[i] = glm::dmat4(0.0);
+        } else if (instance.motionSteps > 1) {
+            setMotion(i, {});
+        }
+        const bool moved = visible && (!motion.empty() || transform != lastTransforms_[i]);
         const bool toggled = visible != instance.visible || !committed_;
-        if (moved) {
+        if (moved && motion.empty()) {
             setTransform(i, transform);
             lastTransforms_[i] = transform;
         }
@@ -238,21 +415,23 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
     return stats;
 }
 
-bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent) const {
+bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent,
+                            float time) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     if (coherent) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit rh = rayHit(origin, direction, tfar);
+    rh.ray.time = time;
     rtcIntersect1(top_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
 
     completeHit(origin, direction, rh.ray.tfar, rh.hit.instID[0], rh.hit.primID, {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z},
-                rh.hit.u, rh.hit.v, hit);
+                rh.hit.u, rh.hit.v, hit, time);
     return true;
 }
 
 void RenderScene::intersect8(const glm::vec3 origins[8], const glm::vec3 directions[8], const int valid[8], SurfaceHit hits[8],
-                             bool found[8]) const {
+                             bool found[8], const float* times) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -268,7 +447,7 @@ void RenderScene::intersect8(const glm::vec3 origins[8], const glm::vec3 directi
         rh.ray.dir_z[k] = directions[k].z;
         rh.ray.tnear[k] = 0;
         rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
-        rh.ray.time[k] = 0;
+        rh.ray.time[k] = times ? times[k] : 0;
         rh.ray.mask[k] = ~0u;
         rh.ray.id[k] = unsigned(k);
         rh.ray.flags[k] = 0;
@@ -280,14 +459,22 @@ void RenderScene::intersect8(const glm::vec3 origins[8], const glm::vec3 directi
         found[k] = valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
         if (found[k])
             completeHit(origins[k], directions[k], rh.ray.tfar[k], rh.hit.instID[0][k], rh.hit.primID[k],
-                        {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.u[k], rh.hit.v[k], hits[k]);
+                        {rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]}, rh.hit.u[k], rh.hit.v[k], hits[k], rh.ray.time[k]);
     }
 }
 
 void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instanceIndex,
-                              unsigned primitive, glm::vec3 ng, float u, float v, SurfaceHit& hit) const {
+                              unsigned primitive, glm::vec3 ng, float u, float v, SurfaceHit& hit, float time) const {
     const Instance& instance = instances_[instanceIndex];
     const Prototype& p = prototypes_[std::size_t(instance.prototype)];
+    // A moving instance is where Embree put it at the ray's time
+    glm::mat3 linear(instance.worldFromObject), normalFromObject = instance.normalFromObject;
+    float determinant = instance.determinant;
+    if (instance.motionSteps > 1) {
+        linear = glm::mat3(worldFromObjectAt(instanceIndex, time));
+        normalFromObject = glm::inverseTranspose(linear);
+        determinant = glm::determinant(linear);
+    }
     hit.distance = t;
     hit.instance = instanceIndex;
     hit.primitive = primitive;
@@ -318,7 +505,6 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
         if (!a.uv[0].empty()) {
             const TriangleDerivatives d = triangleDerivatives(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]],
                                                               a.uv[0][tri[0]], a.uv[0][tri[1]], a.uv[0][tri[2]]);
-            const glm::mat3 linear(instance.worldFromObject);
             hit.dpdu = linear * d.dpdu;
             hit.dpdv = linear * d.dpdv;
         }
@@ -326,7 +512,6 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
         const glm::vec3 n = objectGeometric;
         hit.uv[0] = sphereUv(n);
         const float theta = hit.uv[0].y * kPi;
-        const glm::mat3 linear(instance.worldFromObject);
         hit.dpdu = linear * (2 * kPi * p.radius * glm::vec3(n.z, 0, -n.x));
         const float sinTheta = std::sin(theta);
         hit.dpdv = linear * (kPi * p.radius * glm::vec3(std::cos(theta) * n.x / std::max(sinTheta, 1e-6f), -sinTheta,
@@ -335,16 +520,16 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
         // v runs down from the pole, so up the image is towards the pole: cross(n, dp/du) points there
     }
     hit.objectNormal = objectGeometric;
-    hit.geometricNormal = glm::normalize(instance.normalFromObject * objectGeometric);
-    hit.shadingNormal = glm::normalize(instance.normalFromObject * objectShading);
+    hit.geometricNormal = glm::normalize(normalFromObject * objectGeometric);
+    hit.shadingNormal = glm::normalize(normalFromObject * objectShading);
     if (glm::dot(hit.shadingNormal, hit.geometricNormal) < 0) hit.shadingNormal = -hit.shadingNormal;
     // The tangent moves with the surface (a mirroring transform flips its handedness), orthogonal to
     // the shading normal
     if (objectTangent != glm::vec3(0)) {
-        const glm::vec3 worldTangent = glm::mat3(instance.worldFromObject) * objectTangent;
+        const glm::vec3 worldTangent = linear * objectTangent;
         const glm::vec3 orthogonal = worldTangent - hit.shadingNormal * glm::dot(hit.shadingNormal, worldTangent);
         const float length = glm::length(orthogonal);
-        if (length > 0 && std::isfinite(length)) hit.tangent = glm::vec4(orthogonal / length, instance.determinant < 0 ? -handedness : handedness);
+        if (length > 0 && std::isfinite(length)) hit.tangent = glm::vec4(orthogonal / length, determinant < 0 ? -handedness : handedness);
     }
 }
 
@@ -403,19 +588,22 @@ void RenderScene::alphaFilter(const RTCFilterFunctionNArguments* args) {
     }
 }
 
-bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const {
+bool RenderScene::reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive,
+                          float time) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh = rayHit(origin, direction, distance * (1 + 1e-3f));
+    rh.ray.time = time;
     rtcIntersect1(top_, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return true;
     return rh.hit.instID[0] == target && (primitive < 0 || rh.hit.primID == unsigned(primitive));
 }
 
-bool RenderScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const {
+bool RenderScene::occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar, float time) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRay ray = rayHit(origin, direction, tfar).ray;
+    ray.time = time;
     rtcOccluded1(top_, &context, &ray);
     return ray.tfar < 0;
 }

@@ -34,6 +34,102 @@ glm::vec2 filterOffset(scene::PixelFilter filter, glm::vec2 u) {
     return {r * std::cos(phi), r * std::sin(phi)};
 }
 
+/// Kensler's hashed permutation ("Correlated Multi-Jittered Sampling", 2013): element \p i of the
+/// permutation of [0, n) that \p seed picks, in O(1) for any n.
+std::uint32_t permute(std::uint32_t i, std::uint32_t n, std::uint32_t seed) {
+    std::uint32_t w = n - 1;
+    w |= w >> 1;
+    w |= w >> 2;
+    w |= w >> 4;
+    w |= w >> 8;
+    w |= w >> 16;
+    do {
+        i ^= seed;
+        i *= 0xe170893du;
+        i ^= seed >> 16;
+        i ^= (i & w) >> 4;
+        i ^= seed >> 8;
+        i *= 0x0929eb3fu;
+        i ^= seed >> 23;
+        i ^= (i & w) >> 1;
+        i *= 1 | seed >> 27;
+        i *= 0x6935fa69u;
+        i ^= (i & w) >> 11;
+        i *= 0x74dcb303u;
+        i ^= (i & w) >> 2;
+        i *= 0x9e501cc3u;
+        i ^= (i & w) >> 2;
+        i *= 0xc860a3dfu;
+        i &= w;
+        i ^= i >> 5;
+    } while (i >= n);
+    return (i + seed) % n;
+}
+
+/// What the camera takes from a pixel sample: the film offset in pixels, a lens position in [0, 1)^2 and
+/// the time in the shutter, [0, 1].
+struct CameraSample {
+    glm::vec2 film{0};
+    glm::vec2 lens{0};
+    float time = 0;
+};
+
+/// The camera's numbers for sample \p s of \p spp of a pixel. The film offset is the R2 point of the
+/// pixel's \p rotation, as always. Only where the shutter is open (\p needTime) or the camera has a lens
+/// (\p needLens) are time and lens drawn, from a stream of their own (not the path's), so that without
+/// either not one random number of the paths changes. Time is stratified over the pixel's samples
+/// (sample s gets a jittered stratum of a per-pixel permutation, so that it is uncorrelated with the
+/// film position), the lens position is the R2 point of another permuted index with its own rotation.
+CameraSample cameraSample(scene::PixelFilter filter, glm::vec2 rotation, std::uint32_t s, std::uint32_t spp, bool needTime,
+                          bool needLens, std::uint64_t seed, std::uint64_t frameKey, std::uint64_t pixel) {
+    CameraSample c;
+    c.film = filterOffset(filter, r2(s, rotation));
+    if (!needTime && !needLens) return c;
+    constexpr std::uint64_t kCameraStream = 0x63616d657261ull;  // "camera": apart from the paths' streams
+    Rng pixelRng(seed ^ kCameraStream, frameKey, pixel, 0xffffffffull);
+    const std::uint32_t timeSeed = pixelRng.next(), lensSeed = pixelRng.next();
+    const glm::vec2 lensRotation = pixelRng.uniform2();
+    Rng sampleRng(seed ^ kCameraStream, frameKey, pixel, s);
+    if (needTime) c.time = std::min(1.0f, (float(permute(s % spp, spp, timeSeed)) + sampleRng.uniform()) / float(spp));
+    if (needLens) c.lens = r2(permute(s % spp, spp, lensSeed), lensRotation);
+    return c;
+}
+
+/// The camera at \p n evenly spaced frames from \p open to \p close (one state when it does not move).
+std::vector<scene::CameraState> camerasAcross(const scene::SceneDesc& scene, double open, double close, int n) {
+    std::vector<scene::CameraState> states;
+    bool moves = false;
+    for (int k = 0; k < n; ++k) {
+        const double frame = open + (close - open) * double(k) / double(n - 1);
+        states.push_back(scene::evaluateCamera(scene, scene::worldTransforms(scene, scene.render.timeOfFrame(frame)), frame));
+        const scene::CameraState &a = states.front(), &b = states.back();
+        moves = moves || a.position != b.position || a.forward != b.forward || a.up != b.up || a.fovDegrees != b.fovDegrees ||
+                a.lensRadius != b.lensRadius || a.focusDistance != b.focusDistance || a.bladeRotation != b.bladeRotation;
+    }
+    if (!moves) states.resize(1);
+    return states;
+}
+
+/// Screen-space motion of a first hit, in pixels per frame: where its surface point is half a frame
+/// later minus where it was half a frame earlier, each through that time's camera.
+struct MotionVectors {
+    std::vector<glm::mat4> before, after;  ///< per instance, world from object at frame -/+ 1/2
+    std::optional<PinholeCamera> cameraBefore, cameraAfter;
+};
+
+MotionVectors motionVectors(const scene::SceneDesc& scene, const RenderScene& renderScene, double frame, int width, int height) {
+    MotionVectors m;
+    for (int side = 0; side < 2; ++side) {
+        const double at = frame + (side ? 0.5 : -0.5);
+        const std::vector<glm::dmat4> world = scene::worldTransforms(scene, scene.render.timeOfFrame(at));
+        std::vector<glm::mat4>& list = side ? m.after : m.before;
+        for (const Instance& instance : renderScene.instances())
+            list.push_back(instance.object >= 0 ? glm::mat4(world[std::size_t(instance.object)]) : instance.worldFromObject);
+        (side ? m.cameraAfter : m.cameraBefore).emplace(scene::evaluateCamera(scene, world, at), width, height);
+    }
+    return m;
+}
+
 }  // namespace
 
 Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride settings)
@@ -62,13 +158,29 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
         throw Error(ErrorKind::Data, "frame " + formatNumber(frameNumber) + ": the camera is at (" + formatNumber(eye.x) + ", " + formatNumber(eye.y) +
                                          ", " + formatNumber(eye.z) + "), farther from the origin than a ray can start (" +
                                          formatNumber(scene::kFarthestCoordinate) + ")");
-    stats.update = renderScene_->update(frame);
+    // Motion blur: the shutter's times, the objects' transforms across it, and the camera's
+    const scene::Shutter shutter = settings_.shutter ? *settings_.shutter : scene_.render.shutter;
+    const bool blur = shutter.isOpen();
+    const int cameraSteps = scene_.render.motionSteps > 0 ? scene_.render.motionSteps : 17;
+    const CameraMotion cameraMotion(blur ? camerasAcross(scene_, frameNumber + shutter.open, frameNumber + shutter.close, cameraSteps)
+                                         : std::vector<scene::CameraState>{frame.camera});
+    const double openSeconds = scene_.render.timeOfFrame(frameNumber + shutter.open), closeSeconds = scene_.render.timeOfFrame(frameNumber + shutter.close);
+    stats.update = blur ? renderScene_->update(frame, ShutterTimes{openSeconds, closeSeconds, scene_.render.motionSteps}) : renderScene_->update(frame);
+    stats.embreeBytes = renderScene_->embreeBytes();
+    for (const Instance& instance : renderScene_->instances()) {
+        stats.movingInstances += instance.motionSteps > 1;
+        stats.motionSteps = std::max(stats.motionSteps, instance.motionSteps);
+    }
 
     start = std::chrono::steady_clock::now();
     const LightSet lights(frame, *renderScene_, environmentMap_.get(), textures_.get());
     const PinholeCamera camera(frame.camera, width_, height_);
     const CameraFootprint footprint(camera.origin(), 2 * std::tan(glm::radians(float(frame.camera.fovDegrees)) / 2) / float(height_), spp_);
-    const PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
+    PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
+    if (blur) tracer.setShutter(scene_, openSeconds, closeSeconds);
+    const bool needLens = camera.hasLens() || cameraMotion.at(0).lensRadius > 0 || cameraMotion.at(1).lensRadius > 0;
+    const std::optional<MotionVectors> vectors =
+        settings_.aovs ? std::optional<MotionVectors>(motionVectors(scene_, *renderScene_, frameNumber, width_, height_)) : std::nullopt;
     const scene::PixelFilter filter = scene_.render.filter;
     const std::uint64_t frameKey = settings_.fixedNoise ? 0 : std::uint64_t(std::llround(frameNumber * 1024.0));
 
@@ -110,26 +222,33 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                     for (int s = 0; s < spp_; ++s) {
                         glm::vec3 origins[8], directions[8];
                         int traced[8];
+                        float times[8];
                         for (int k = 0; k < 8; ++k) {
                             origins[k] = camera.origin();
                             traced[k] = 0;
+                            times[k] = 0;
                             if (!valid[k]) continue;
-                            const glm::vec2 offset = filterOffset(filter, r2(std::uint32_t(s), rotation[k]));
-                            directions[k] = camera.direction(float(bx + (k & 3)) + 0.5f + offset.x, float(by + (k >> 2)) + 0.5f + offset.y);
+                            const CameraSample cs = cameraSample(filter, rotation[k], std::uint32_t(s), std::uint32_t(spp_), blur, needLens, seed_, frameKey, pixelIndex[k]);
+                            const float fx = float(bx + (k & 3)) + 0.5f + cs.film.x, fy = float(by + (k >> 2)) + 0.5f + cs.film.y;
+                            times[k] = cs.time;
+                            if (cameraMotion.moves())
+                                PinholeCamera(cameraMotion.at(cs.time), width_, height_).ray(fx, fy, cs.lens, origins[k], directions[k]);
+                            else
+                                camera.ray(fx, fy, cs.lens, origins[k], directions[k]);
                             // never let NaN reach Embree: a non-finite lane is left to the tracer, which drops it
                             traced[k] = std::isfinite(directions[k].x + directions[k].y + directions[k].z + origins[k].x + origins[k].y + origins[k].z);
                         }
                         PrimaryHit primary[8];
                         SurfaceHit hits[8];
                         bool found[8];
-                        renderScene_->intersect8(origins, directions, traced, hits, found);
+                        renderScene_->intersect8(origins, directions, traced, hits, found, blur ? times : nullptr);
                         for (int k = 0; k < 8; ++k) {
                             if (!valid[k]) continue;
                             primary[k].found = found[k];
                             if (found[k]) primary[k].hit = hits[k];
                             Rng rng(seed_, frameKey, pixelIndex[k], std::uint64_t(s));
                             FirstHit first;
-                            const glm::vec3 l = tracer.radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr);
+                            const glm::vec3 l = tracer.radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr, times[k]);
                             if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
                                 ++dropped;
                                 continue;
@@ -141,6 +260,14 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                                 pixel.depth += first.distance * glm::dot(directions[k], camera.forward());
                                 pixel.normal += first.normal;
                                 pixel.albedo += first.albedo;
+                                if (vectors && found[k]) {
+                                    // The surface point in its object's space, then where that point is half a frame either side
+                                    const unsigned i = hits[k].instance;
+                                    const glm::vec4 local = glm::inverse(renderScene_->worldFromObjectAt(i, times[k])) * glm::vec4(hits[k].position, 1);
+                                    const glm::vec2 motion = vectors->cameraAfter->project(glm::vec3(vectors->after[i] * local)) -
+                                                             vectors->cameraBefore->project(glm::vec3(vectors->before[i] * local));
+                                    if (std::isfinite(motion.x) && std::isfinite(motion.y)) pixel.motion += motion;
+                                }
                             }
                         }
                     }

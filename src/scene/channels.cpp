@@ -108,6 +108,13 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
         }));
     }
     out.push_back(named("camera.fov", camera.fov, kValue));
+    if (camera.aperture) {
+        out.push_back(named("camera.aperture", *camera.aperture, kValue));
+        out.push_back(named("camera.focal_length", camera.focalLength, kValue));
+    }
+    if (camera.lensRadius) out.push_back(named("camera.lens_radius", *camera.lensRadius, kValue));
+    if (camera.focusDistance) out.push_back(named("camera.focus_distance", *camera.focusDistance, kValue));
+    if (camera.blades > 0) out.push_back(named("camera.blade_rotation", camera.bladeRotation, kValue));
 
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const ObjectDesc& o = scene.objects[i];

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -34,6 +35,51 @@ constexpr long kMaxBounces = 10'000;
 constexpr std::uintmax_t kMaxSceneFileBytes = std::uintmax_t(64) << 20;
 
 // --- Sections ---
+
+/// A shutter from its length and placement (start, center, end), or nullopt for an unknown placement.
+std::optional<Shutter> placedShutter(double length, std::string_view placement) {
+    if (placement == "start") return Shutter{0, length};
+    if (placement == "center") return Shutter{-length / 2, length / 2};
+    if (placement == "end") return Shutter{-length, 0};
+    return std::nullopt;
+}
+
+/// Why a shutter is not one keyray takes, or empty.
+std::string shutterProblem(const Shutter& s) {
+    if (!(s.open >= -1 && s.open <= 1 && s.close >= -1 && s.close <= 1)) return "expected the shutter to open and close within a frame of the frame's time ([-1, 1])";
+    if (s.close < s.open) return "the shutter closes (" + formatNumber(s.close) + ") before it opens (" + formatNumber(s.open) + ")";
+    return "";
+}
+
+/// `render.shutter`: a length (centred), [open, close], or {length, placement}.
+Shutter readShutter(Loader& L, const Node& node, const std::string& path) {
+    Shutter shutter;
+    const Node* at = &node;
+    if (node.kind == Kind::Sequence) {
+        if (node.items.size() != 2) L.fail(node, path, "expected [open, close] in frames, e.g. [-0.25, 0.25], got " + describe(node));
+        shutter = {number(L, *node.items[0], indexPath(path, 0)), number(L, *node.items[1], indexPath(path, 1))};
+    } else if (node.kind == Kind::Map) {
+        MapReader map(L, node, path);
+        const Node& length = map.require("length");
+        at = &length;
+        shutter = {0, number(L, length, map.path("length"))};
+        if (shutter.close < 0) L.fail(length, map.path("length"), "expected a length of 0 to 1 frames, got " + length.text);
+        std::string placement = "center";
+        const Node* p = map.get("placement");
+        if (p) placement = text(L, *p, map.path("placement"));
+        const std::optional<Shutter> placed = placedShutter(shutter.close, placement);
+        if (!placed) L.fail(*p, map.path("placement"), "expected start, center or end, got " + describe(*p));
+        shutter = *placed;
+        map.finish();
+    } else {
+        const double length = number(L, node, path);
+        if (!(length >= 0 && length <= 1)) L.fail(node, path, "expected a length of 0 to 1 frames, got " + node.text);
+        shutter = {-length / 2, length / 2};
+    }
+    const std::string problem = shutterProblem(shutter);
+    if (!problem.empty()) L.fail(*at, path, problem);
+    return shutter;
+}
 
 void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     RenderSettings& r = L.render;
@@ -98,6 +144,11 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         r.filter = choice<PixelFilter>(L, *n, map.path("filter"), "filter", {{"box", PixelFilter::Box}, {"gaussian", PixelFilter::Gaussian}});
     if (const Node* n = map.get("exposure")) r.exposure = number(L, *n, map.path("exposure"));
     if (const Node* n = map.get("textures")) r.textures = boolean(L, *n, map.path("textures"));
+    if (const Node* n = map.get("shutter")) r.shutter = readShutter(L, *n, map.path("shutter"));
+    if (const Node* n = map.get("motion_steps")) {
+        if (!(n->kind == Kind::Scalar && n->text == "auto"))
+            r.motionSteps = int(integerIn(L, *n, map.path("motion_steps"), 2, RenderSettings::kMaxMotionSteps));
+    }
     if (const Node* n = map.get("texture_cache_mb")) {
         r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));
         if (!(r.textureCacheMb >= 1)) L.fail(*n, map.path("texture_cache_mb"), "expected a cache size of at least 1 MiB, got " + n->text);
@@ -365,6 +416,39 @@ void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
         // curve between them leaves it)
         checkRange(L, n, p, c.fov, std::nextafter(0.0, 1.0), std::nextafter(180.0, 0.0), "a vertical field of view in degrees in (0, 180)");
     });
+    // Depth of field: an f-number with a focal length, or a lens radius; a focus distance or an object
+    const Node* aperture = map.get("aperture");
+    const Node* lensRadius = map.get("lens_radius");
+    if (aperture && lensRadius) L.fail(*lensRadius, map.path("lens_radius"), "give one of 'aperture' (an f-number) and 'lens_radius'");
+    if (aperture) {
+        c.aperture = scalarChannel(L, *aperture, map.path("aperture"));
+        checkRange(L, *aperture, map.path("aperture"), *c.aperture, 0.1, 1e6, "an f-number of at least 0.1");
+        const Node& focal = map.require("focal_length");
+        c.focalLength = scalarChannel(L, focal, map.path("focal_length"));
+        checkRange(L, focal, map.path("focal_length"), c.focalLength, 1e-3, 1e6, "a focal length in millimetres > 0");
+    } else if (const Node* n = map.get("focal_length")) {
+        L.fail(*n, map.path("focal_length"), "focal_length sets the lens size with 'aperture' (an f-number), which is missing");
+    }
+    if (lensRadius) {
+        c.lensRadius = scalarChannel(L, *lensRadius, map.path("lens_radius"));
+        checkRange(L, *lensRadius, map.path("lens_radius"), *c.lensRadius, 0, 1e12, "a lens radius >= 0");
+    }
+    const Node* focus = map.get("focus");
+    const Node* focusDistance = map.get("focus_distance");
+    if (focus && focusDistance) L.fail(*focusDistance, map.path("focus_distance"), "give one of 'focus' (an object's name) and 'focus_distance'");
+    if (focusDistance) {
+        c.focusDistance = scalarChannel(L, *focusDistance, map.path("focus_distance"));
+        checkRange(L, *focusDistance, map.path("focus_distance"), *c.focusDistance, 1e-6, 1e12, "a focus distance > 0");
+    }
+    if (focus) {
+        if (focus->kind != Kind::Scalar) L.fail(*focus, map.path("focus"), "expected an object's name, got " + describe(*focus));
+        c.focusObject = resolveObject(L, scene, {focus, map.path("focus"), focus->text});
+    }
+    if (const Node* n = map.get("blades")) {
+        c.blades = int(integerIn(L, *n, map.path("blades"), 0, 64));
+        if (c.blades > 0 && c.blades < 3) L.fail(*n, map.path("blades"), "expected 0 (a round aperture) or 3 to 64 blades, got " + n->text);
+    }
+    optionalChannel(L, map, "blade_rotation", [&](const Node& n, const std::string& p) { c.bladeRotation = scalarChannel(L, n, p); });
     if (orbit) {
         c.rig = CameraRig::Orbit;
         MapReader o(L, *orbit, map.path("orbit"));
@@ -427,6 +511,36 @@ void checkUniqueNames(const Loader& L, const Node& listNode, const std::string& 
 }  // namespace loading
 
 using namespace loading;
+
+Shutter parseShutter(const std::string& textValue) {
+    const std::string usage = "--shutter: expected a length (0.5), a length and where it sits (0.5:start, 0.5:center, 0.5:end) or "
+                              "open,close (-0.25,0.25), in frames, got '" + escapeControl(textValue) + "'";
+    auto parse = [&](const std::string& part) {
+        std::size_t used = 0;
+        double value = 0;
+        try {
+            value = std::stod(part, &used);
+        } catch (const std::exception&) {
+            throw Error(ErrorKind::Usage, usage);
+        }
+        if (used != part.size() || !std::isfinite(value)) throw Error(ErrorKind::Usage, usage);
+        return value;
+    };
+    Shutter shutter;
+    const std::size_t comma = textValue.find(','), colon = textValue.find(':');
+    if (comma != std::string::npos) {
+        shutter = {parse(textValue.substr(0, comma)), parse(textValue.substr(comma + 1))};
+    } else {
+        const double length = parse(textValue.substr(0, colon));
+        if (!(length >= 0 && length <= 1)) throw Error(ErrorKind::Usage, "--shutter: expected a length of 0 to 1 frames, got " + formatNumber(length));
+        const std::optional<Shutter> placed = placedShutter(length, colon == std::string::npos ? "center" : std::string_view(textValue).substr(colon + 1));
+        if (!placed) throw Error(ErrorKind::Usage, usage);
+        shutter = *placed;
+    }
+    const std::string problem = shutterProblem(shutter);
+    if (!problem.empty()) throw Error(ErrorKind::Usage, "--shutter: " + problem);
+    return shutter;
+}
 
 
 SceneDesc parseScene(const std::string& source, const std::string& name, const std::string& baseDirectory) {

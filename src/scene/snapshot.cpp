@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace keyray::scene {
@@ -39,11 +40,16 @@ CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>
         camera.up = std::cos(roll) * upright - std::sin(roll) * right;
     }
     camera.fovDegrees = desc.fov.value(time);
+    // The thin lens: a radius given, or the focal length over twice the f-number (millimetres to metres)
+    if (desc.lensRadius) camera.lensRadius = std::max(0.0, desc.lensRadius->value(time));
+    else if (desc.aperture) camera.lensRadius = desc.focalLength.value(time) / (2000 * std::max(desc.aperture->value(time), 1e-6));
+    const glm::dvec3 focusPoint = desc.focusObject >= 0 ? glm::dvec3(world[std::size_t(desc.focusObject)][3]) : target;
+    camera.focusDistance = desc.focusDistance && desc.focusObject < 0 ? desc.focusDistance->value(time)
+                                                                      : glm::dot(focusPoint - camera.position, camera.forward);
+    camera.focusDistance = std::max(camera.focusDistance, 1e-6);
+    camera.blades = desc.blades;
+    camera.bladeRotation = desc.bladeRotation.value(time);
     return camera;
-}
-
-MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
-    return std::visit([time](const auto& kind) -> MaterialState { return kind.evaluate(time); }, desc.kind);
 }
 
 LightState evaluateLight(const LightDesc& desc, double time) {
@@ -51,6 +57,14 @@ LightState evaluateLight(const LightDesc& desc, double time) {
 }
 
 }  // namespace
+
+MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
+    return std::visit([time](const auto& kind) -> MaterialState { return kind.evaluate(time); }, desc.kind);
+}
+
+CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double frame) {
+    return evaluateCamera(scene, world, frame, scene.render.timeOfFrame(frame));
+}
 
 glm::dvec3 emission(const MaterialState& material) {
     return std::visit([](const auto& state) { return state.emission(); }, material);

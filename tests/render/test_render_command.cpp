@@ -142,7 +142,7 @@ TEST(RenderCommand, ExrWithAovs) {
     EXPECT_EQ(file->spec().channelformat(0), OIIO::TypeDesc::HALF);
     EXPECT_EQ(file->spec().channelformat(4), OIIO::TypeDesc::FLOAT);  // depth
     EXPECT_EQ(spec.channelnames,
-              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B"}));
+              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "motion.X", "motion.Y"}));
     // The centre pixel hits the scene: alpha 1, finite depth, unit normal
     float p[11];
     image.getpixel(24, 16, p, 11);

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -19,6 +20,7 @@ struct Pixel {
     std::uint32_t coverage = 0;  ///< samples whose camera ray hit a surface
     float depth = 0;     ///< sum of camera-space depth over covering samples
     glm::vec3 normal{0}, albedo{0};
+    glm::vec2 motion{0};  ///< sum over covering samples of screen motion, pixels per frame (with AOVs)
     /// Every kFlush samples the float sum moves here, so that millions of samples still add up (a float
     /// sum of 20 M samples of 0.3 came out 0.37)
     glm::dvec3 radianceFlushed{0};
@@ -45,7 +47,7 @@ public:
     /// About the most memory a frame of this size takes at once: the film, and the float images made
     /// from it to write a PNG or EXR.
     static std::size_t bytesNeeded(int width, int height, bool aovs) {
-        const std::size_t images = (aovs ? 11 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
+        const std::size_t images = std::size_t(aovs ? kAovChannels : 4) * sizeof(float) + 2 * 3 * sizeof(float);
         return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
     }
     int width() const { return width_; }
@@ -58,13 +60,16 @@ public:
     /// 8-bit-ready display image: radiance x 2^exposure, then the sRGB transfer curve, clipped to [0, 1].
     OIIO::ImageBuf displayImage(double exposure) const;
     /// R, G, B, A (coverage) and, with aovs, Z (camera depth; kMissDepth where nothing was hit), N.X N.Y
-    /// N.Z (world normal) and albedo.R/G/B, all linear.
+    /// N.Z (world normal), albedo.R/G/B and motion.X/Y (where the surface moves on screen, pixels per
+    /// frame, x right and y down: its position half a frame later minus half a frame earlier), all linear.
     OIIO::ImageBuf exrImage(bool aovs) const;
     /// The file formats of exrImage's channels: half floats, but a 32-bit float depth.
     static std::vector<OIIO::TypeDesc> exrChannelFormats(bool aovs);
     /// The depth of a pixel where nothing was hit: finite (Blender's convention), so that comparisons,
     /// which fail on infinities, still work.
     static constexpr float kMissDepth = 1e10f;
+    /// Channels of an EXR with AOVs.
+    static constexpr int kAovChannels = 13;
 
 private:
     int width_, height_;

@@ -50,8 +50,16 @@ public:
     /// Radiance arriving at origin from direction (unit). Rays of non-finite origin or direction are
     /// never traced: the result is then NaN, for the caller to drop. With \p primary, the first hit
     /// (of a camera ray) is taken from it instead of being traced.
+    /// \p time is the path's time in the shutter, [0, 1]: every ray of the path is traced at it.
     glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
-                       const PrimaryHit* primary = nullptr) const;
+                       const PrimaryHit* primary = nullptr, float time = 0) const;
+    /// With the shutter open (seconds \p open to \p close): materials are evaluated at each path's
+    /// time, so that a colour changing inside the shutter blends.
+    void setShutter(const scene::SceneDesc& scene, double open, double close) {
+        shutterScene_ = &scene;
+        shutterOpen_ = open;
+        shutterClose_ = close;
+    }
 
 private:
     const RenderScene& scene_;
@@ -60,6 +68,8 @@ private:
     int maxBounces_;
     const SceneTextures* textures_ = nullptr;
     const CameraFootprint* footprint_ = nullptr;
+    const scene::SceneDesc* shutterScene_ = nullptr;
+    double shutterOpen_ = 0, shutterClose_ = 0;
 };
 
 }  // namespace keyray::render

@@ -13,6 +13,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -32,9 +33,14 @@ public:
     EmbreeDevice& operator=(const EmbreeDevice&) = delete;
     RTCDevice get() const { return device_; }
     void check(const char* what) const;
+    /// Bytes Embree holds now, and the most it has held, by its memory monitor.
+    std::int64_t bytes() const { return bytes_; }
+    std::int64_t peakBytes() const { return peak_; }
 
 private:
     static void onError(void* self, RTCError code, const char* message);
+    static bool onMemory(void* self, ssize_t bytes, bool post);
+    std::atomic<std::int64_t> bytes_{0}, peak_{0};
     RTCDevice device_;
     mutable std::mutex mutex_;
     mutable std::string error_;
@@ -50,6 +56,15 @@ struct Instance {
     glm::mat4 objectFromWorld{1.0f};
     glm::mat3 normalFromObject{1.0f};  ///< inverse transpose of the linear part
     float determinant = 1;             ///< of the linear part: volume scale
+    /// Transforms Embree has across the shutter (1: it does not move, or there is no motion blur; the
+    /// fields above are then its transform, else its transform at the frame's time)
+    int motionSteps = 1;
+};
+
+/// An open shutter, for motion blur: ray time 0 is \p open, 1 is \p close (seconds).
+struct ShutterTimes {
+    double open = 0, close = 0;
+    int steps = 0;  ///< transforms per moving object; 0: as many as its motion needs (`auto`)
 };
 
 /// What a ray hit.
@@ -87,22 +102,33 @@ public:
 
     /// Brings the instances to \p frame and recommits the top level.
     UpdateStats update(const scene::FrameSnapshot& frame);
+    /// The same with the shutter open: every object that moves inside it gets its transforms at
+    /// \p shutter's time steps (rotations interpolated along arcs: Embree's quaternion decomposition).
+    /// Area lights stay at the frame's time.
+    UpdateStats update(const scene::FrameSnapshot& frame, const ShutterTimes& shutter);
+    /// How many bytes Embree holds now (BVHs and buffers), from its memory monitor.
+    std::int64_t embreeBytes() const;
+    /// Instance \p index's world-from-object transform at shutter time \p time (for a moving one, as
+    /// Embree interpolates it).
+    glm::mat4 worldFromObjectAt(unsigned index, float time) const;
 
     /// Closest hit along origin + t dir for t in (0, tfar); direction need not be unit. \p coherent tells
     /// Embree the ray is one of a coherent set (camera rays).
-    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent = false) const;
+    /// \p time is the ray's time in the shutter, in [0, 1] (0 with the shutter closed).
+    bool intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent = false,
+                   float time = 0) const;
     /// Eight rays at once (a coherent packet: camera rays of a 4 x 2 pixel block). Lanes with
     /// valid[i] == 0 are not traced. found[i] tells whether hits[i] was filled.
     void intersect8(const glm::vec3 origins[8], const glm::vec3 directions[8], const int valid[8], SurfaceHit hits[8],
-                    bool found[8]) const;
+                    bool found[8], const float* times = nullptr) const;
     /// Any hit for t in (0, tfar).
-    bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar) const;
+    bool occluded(const glm::vec3& origin, const glm::vec3& direction, float tfar, float time = 0) const;
     /// Whether a point on instance \p target at distance \p distance along direction is seen from origin:
     /// nothing else lies in front of it. The target itself never occludes, so no margin has to absorb the
     /// float error of its intersection (which near a sphere's silhouette exceeds any fixed epsilon).
     /// With \p primitive >= 0 only that triangle of the target counts as the target (a mesh can hide
     /// its own triangles); with -1 any part of it does (spheres and quads are convex).
-    bool reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive) const;
+    bool reaches(const glm::vec3& origin, const glm::vec3& direction, float distance, unsigned target, int primitive, float time = 0) const;
 
     const std::vector<Instance>& instances() const { return instances_; }
     const Prototype& prototype(int index) const { return prototypes_[std::size_t(index)]; }
@@ -119,12 +145,16 @@ private:
     int addPrototype(const scene::ShapeDesc& shape);
     /// Fills \p hit from Embree's answer for a ray that hit.
     void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
-                     glm::vec3 ng, float u, float v, SurfaceHit& hit) const;
+                     glm::vec3 ng, float u, float v, SurfaceHit& hit, float time) const;
     void setTransform(std::size_t index, const glm::dmat4& worldFromObject);
+    /// Sets instance \p index's transforms at the shutter's steps (none: back to one transform).
+    void setMotion(std::size_t index, const std::vector<glm::dmat4>& steps);
+    UpdateStats updateInstances(const scene::FrameSnapshot& frame, const ShutterTimes* shutter);
     /// Embree's filter: rejects the hits on surfaces that alpha says are not there.
     static void alphaFilter(const RTCFilterFunctionNArguments* args);
 
     EmbreeDevice& device_;
+    const scene::SceneDesc& scene_;
     std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
     std::vector<Prototype> prototypes_;
     std::vector<RTCScene> prototypeScenes_;

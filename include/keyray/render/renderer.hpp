@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 
 namespace keyray::render {
 
@@ -23,11 +24,15 @@ struct RenderSettingsOverride {
     /// golden tests pin it: different ISAs hit slightly different triangles at edges.
     std::string embreeIsa;
     bool noTextures = false;    ///< materials keep their factors (timing textured against untextured)
+    std::optional<scene::Shutter> shutter;  ///< the command line's --shutter (nullopt: the scene's)
 };
 
 struct FrameStats {
     double evaluateSeconds = 0;
     UpdateStats update;
+    std::int64_t embreeBytes = 0;      ///< what Embree holds after the update (BVHs, buffers)
+    int movingInstances = 0;           ///< instances with more than one motion step
+    int motionSteps = 0;               ///< the most steps any instance got
     double renderSeconds = 0;
     RayCounts rays;
     std::uint64_t droppedSamples = 0;  ///< NaN or infinite samples, left out of their pixel

@@ -17,4 +17,9 @@ SceneDesc loadScene(const std::string& path);
 /// \p baseDirectory.
 SceneDesc parseScene(const std::string& text, const std::string& name, const std::string& baseDirectory);
 
+/// A shutter as the command line's --shutter gives it: a length centred on the frame (`0.5`), a length
+/// and its placement (`0.5:start`, `0.5:center`, `0.5:end`), or open and close (`-0.25,0.25`); frames,
+/// each end in [-1, 1]. Throws keyray::Error (Usage) with what was wrong.
+Shutter parseShutter(const std::string& text);
+
 }  // namespace keyray::scene

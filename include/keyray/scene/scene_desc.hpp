@@ -28,6 +28,14 @@ using anim::Vec3Channel;
 
 enum class PixelFilter { Box, Gaussian };
 
+/// `render.shutter`: when the shutter opens and closes, in frames relative to the frame's time. Closed
+/// (open == close, the default) means no motion blur: every ray sees the frame's instant.
+struct Shutter {
+    double open = 0;
+    double close = 0;
+    bool isOpen() const { return close > open; }
+};
+
 /// The `render:` section.
 struct RenderSettings {
     int width = 640;
@@ -49,6 +57,12 @@ struct RenderSettings {
     bool textures = true;
     /// The texture cache's limit in MiB: tiles beyond it are dropped and read again when needed.
     double textureCacheMb = 256;
+    /// Motion blur: the shutter interval around each frame (closed: none).
+    Shutter shutter;
+    /// Transforms per moving object across the shutter (2 to kMaxMotionSteps), or 0: `auto`, from how
+    /// far each object moves and turns.
+    int motionSteps = 0;
+    static constexpr int kMaxMotionSteps = 64;
 
     /// Seconds from the first frame to \p frame (fractional frames allowed).
     double timeOfFrame(double frame) const { return (frame - firstFrame) / fps; }
@@ -95,6 +109,14 @@ struct CameraDesc {
     bool lookAtGiven = false;  ///< rigs: look_at was given (else an orbit looks at its centre, a path ahead)
     Vec3Channel up{glm::dvec3(0, 1, 0)};
     ScalarChannel fov{40.0};  ///< vertical field of view, degrees
+    // Depth of field (a thin lens): none while the lens radius is 0
+    std::optional<ScalarChannel> aperture;     ///< f-number, with focalLength; or
+    ScalarChannel focalLength{50.0};            ///< millimetres (only to turn the f-number into a radius)
+    std::optional<ScalarChannel> lensRadius;   ///< scene units
+    std::optional<ScalarChannel> focusDistance;  ///< along the view; default: the look-at point's distance
+    int focusObject = -1;                       ///< keep this object's origin in focus instead
+    int blades = 0;                             ///< polygonal bokeh with this many blades (0: round)
+    ScalarChannel bladeRotation{0.0};           ///< degrees
     OrbitRig orbit;
     PathRig path;
 };

@@ -16,6 +16,10 @@ struct CameraState {
     glm::dvec3 up{0, 1, 0};       ///< unit, orthogonal to forward
     glm::dvec3 right{1, 0, 0};    ///< unit, forward x up: image x grows to the right
     double fovDegrees = 40;       ///< vertical
+    double lensRadius = 0;        ///< thin lens; 0: a pinhole
+    double focusDistance = 1;     ///< along forward, where the lens focuses
+    int blades = 0;               ///< polygonal aperture (0: a disc)
+    double bladeRotation = 0;     ///< degrees
 };
 
 /// A material's values at one time: the State of its kind.
@@ -49,6 +53,10 @@ struct FrameSnapshot {
 glm::dmat4 localTransform(const ObjectDesc& object, double time);
 /// World-from-object transforms of every object at time t, parents applied.
 std::vector<glm::dmat4> worldTransforms(const SceneDesc& scene, double time);
+/// A material's values at \p time (seconds), for rays inside an open shutter.
+MaterialState evaluateMaterial(const MaterialDesc& desc, double time);
+/// The camera at \p frame, from the world transforms at that frame's time.
+CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double frame);
 /// Evaluates every channel of \p scene at \p frame (time = scene.render.timeOfFrame(frame)).
 FrameSnapshot evaluate(const SceneDesc& scene, double frame);
 

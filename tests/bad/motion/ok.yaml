@@ -1,0 +1,2 @@
+keyray: 1
+objects: [{name: ball, shape: {type: sphere, radius: 1}}]

@@ -1,0 +1,2 @@
+keyray: 1
+render: {shutter: {length: 0.5, placement: middle}}

@@ -1,0 +1,2 @@
+keyray: 1
+render: {shutter: 1.5}
