@@ -69,6 +69,7 @@ add_library(keyray_scene STATIC
   src/scene/degenerate.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
+  src/scene/deform.cpp
   src/scene/reference.cpp
   src/scene/textures.cpp
 )
@@ -154,6 +155,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
+    tests/scene/test_gltf_deform.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp
@@ -173,7 +175,8 @@ if(KEYRAY_BUILD_TESTS)
 
   add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
     tests/render/test_pbr.cpp
-    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp)
+    tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp
+    tests/render/test_deform.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)

@@ -105,13 +105,14 @@ glm::dmat4 areaLightTransform(const scene::LightState& light) {
         light);
 }
 
-int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
+int RenderScene::addPrototype(const scene::ShapeDesc& shape, const scene::Deformer* deformer) {
     for (std::size_t i = 0; i < shapes_.size(); ++i)
-        if (shapes_[i] == shape) return int(i);
+        if (shapes_[i] == shape && prototypeDeformers_[i] == deformer) return int(i);
     Prototype p = makePrototype(shape);
     if (!p.sphere) generateTangents(p.mesh);  // meshes with UVs and no file tangents, for normal maps
     RTCScene scene = rtcNewScene(device_.get());
     rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+    if (deformer) rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
     RTCGeometry geometry;
     if (p.sphere) {
         geometry = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT);
@@ -129,6 +130,7 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
                                                                        3 * sizeof(unsigned), m.triangleCount()));
         std::copy(m.indices.begin(), m.indices.end(), indices);
     }
+    if (deformer) rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_REFIT);  // same triangles every frame: refit
     if (alphaFilters_ && !p.sphere) {
         rtcSetGeometryUserData(geometry, this);
         rtcSetGeometryIntersectFilterFunction(geometry, &RenderScene::alphaFilter);
@@ -140,6 +142,18 @@ int RenderScene::addPrototype(const scene::ShapeDesc& shape) {
     rtcCommitScene(scene);
     device_.check("building a shape");
     shapes_.push_back(shape);
+    prototypeDeformers_.push_back(deformer);
+    if (deformer) {
+        // filePrototype keeps the base mesh's vertices where it has normals, else one vertex per corner
+        DeformingPrototype d;
+        d.prototype = int(prototypes_.size());
+        d.deformer = deformer;
+        d.flat = deformer->base->normals.size() != deformer->base->positions.size();
+        if (d.flat) d.baseVertex = deformer->base->indices;
+        else for (unsigned v = 0; v < deformer->base->positions.size(); ++v) d.baseVertex.push_back(v);
+        if (d.baseVertex.size() != p.mesh.positions.size()) throw Error(ErrorKind::Internal, "a deforming mesh's prototype does not match its base mesh");
+        deforming_.push_back(std::move(d));
+    }
     prototypes_.push_back(std::move(p));
     prototypeScenes_.push_back(scene);
     return int(prototypes_.size() - 1);
@@ -153,7 +167,9 @@ RenderScene::RenderScene(const scene::SceneDesc& scene, EmbreeDevice& device) : 
         if (scene.objects[i].shape.isEmpty()) continue;  // a transform only
         Instance instance;
         instance.object = int(i);
-        instance.prototype = addPrototype(scene.objects[i].shape);
+        instance.prototype = addPrototype(scene.objects[i].shape, scene.objects[i].deformer.get());
+        for (DeformingPrototype& d : deforming_)
+            if (d.prototype == instance.prototype && d.object < 0) d.object = int(i);
         instances_.push_back(instance);
     }
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
@@ -230,12 +246,58 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
         }
     }
     stats.updateSeconds = secondsSince(start);
+    updateDeformed(frame, stats);
     const auto commit = std::chrono::steady_clock::now();
     rtcCommitScene(top_);
     stats.commitSeconds = secondsSince(commit);
     committed_ = true;
     device_.check("updating the scene");
     return stats;
+}
+
+void RenderScene::updateDeformed(const scene::FrameSnapshot& frame, UpdateStats& stats) {
+    const auto start = std::chrono::steady_clock::now();
+    for (DeformingPrototype& d : deforming_) {
+        if (d.object < 0 || std::size_t(d.object) >= frame.objects.size()) continue;
+        const std::shared_ptr<const scene::DeformedMesh>& deformed = frame.objects[std::size_t(d.object)].deformed;
+        if (!deformed || deformed == d.last) continue;
+        if (deformed->positions.size() != d.deformer->base->positions.size())
+            throw Error(ErrorKind::Internal, "a deformed mesh does not match its base mesh");
+        for (const glm::vec3& p : deformed->positions)
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                throw Error(ErrorKind::Data, "objects[" + std::to_string(d.object) + "]: a deformed vertex is not finite at frame " + std::to_string(frame.frame));
+        // Our copy (for shading) first, then Embree's buffer from it
+        Prototype& p = prototypes_[std::size_t(d.prototype)];
+        TriangleMesh& m = p.mesh;
+        for (std::size_t v = 0; v < d.baseVertex.size(); ++v) m.positions[v] = deformed->positions[d.baseVertex[v]];
+        if (d.flat) {
+            for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+                const glm::vec3 a = m.positions[3 * t], b = m.positions[3 * t + 1], c = m.positions[3 * t + 2];
+                const glm::vec3 cross = glm::cross(b - a, c - a);
+                const float length = glm::length(cross);
+                if (length > 0) m.normals[3 * t] = m.normals[3 * t + 1] = m.normals[3 * t + 2] = cross / length;
+            }
+        } else {
+            m.normals = deformed->normals;
+            if (deformed->tangents.size() == m.attributes.tangents.size()) m.attributes.tangents = deformed->tangents;
+        }
+        computeAreas(p);
+        RTCScene scene = prototypeScenes_[std::size_t(d.prototype)];
+        RTCGeometry geometry = rtcGetGeometry(scene, 0);
+        auto* vertices = static_cast<float*>(rtcGetGeometryBufferData(geometry, RTC_BUFFER_TYPE_VERTEX, 0));
+        for (std::size_t v = 0; v < m.positions.size(); ++v)
+            for (int c = 0; c < 3; ++c) vertices[3 * v + std::size_t(c)] = m.positions[v][c];
+        rtcUpdateGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+        rtcCommitGeometry(geometry);
+        rtcCommitScene(scene);
+        // The instances of a refitted scene have new bounds
+        for (std::size_t i = 0; i < instances_.size(); ++i)
+            if (instances_[i].prototype == d.prototype) rtcCommitGeometry(instanceGeometries_[i]);
+        d.last = deformed;
+        ++stats.deformed;
+    }
+    stats.deformSeconds = secondsSince(start);
+    device_.check("refitting a deforming mesh");
 }
 
 bool RenderScene::intersect(const glm::vec3& origin, const glm::vec3& direction, float tfar, SurfaceHit& hit, bool coherent) const {

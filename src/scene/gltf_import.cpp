@@ -18,6 +18,7 @@
 #include <iterator>
 #include <optional>
 #include <map>
+#include <tuple>
 
 namespace keyray::scene {
 namespace {
@@ -32,57 +33,95 @@ const tinygltf::Buffer& bufferOf(const std::string& path, const tinygltf::Model&
     return m.buffers[std::size_t(view.buffer)];
 }
 
-/// Reads accessor \p index as floats: count x components. Checks bounds and finiteness.
-std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m, int index, int components) {
-    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
-    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
-    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) fail(path, "accessor " + std::to_string(index) + ": expected floats");
-    if (tinygltf::GetNumComponentsInType(std::uint32_t(a.type)) != components)
-        fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
-    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
-    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
+/// The bytes of one element component of a glTF component type (0 for an unknown type).
+int componentSize(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
+    }
+}
+
+/// One component as a float: floats as they are, normalised integers as the spec maps them
+/// (c / 127 and c / 32767 clamped at -1, c / 255, c / 65535), other integers as their value.
+float componentValue(const unsigned char* at, int type, bool normalized) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: { float v; std::memcpy(&v, at, 4); return v; }
+        case TINYGLTF_COMPONENT_TYPE_BYTE: { std::int8_t v; std::memcpy(&v, at, 1); return normalized ? std::max(float(v) / 127.0f, -1.0f) : float(v); }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? float(*at) / 255.0f : float(*at);
+        case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t v; std::memcpy(&v, at, 2); return normalized ? std::max(float(v) / 32767.0f, -1.0f) : float(v); }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t v; std::memcpy(&v, at, 2); return normalized ? float(v) / 65535.0f : float(v); }
+        default: { std::uint32_t v; std::memcpy(&v, at, 4); return float(v); }
+    }
+}
+
+/// Which component types an accessor may have: floats, or also normalised integers (what the spec
+/// allows for rotations, weights, colours, texture coordinates), or also plain integers (joints,
+/// KHR_mesh_quantization's positions and offsets)
+enum class Numbers { Floats, Normalized, Integers };
+
+/// \p count elements of \p components at \p start of \p view, checked against the view and buffer
+void readElements(const std::string& path, const tinygltf::Model& m, int viewIndex, std::size_t start, std::size_t count, int type, bool normalized,
+                  int components, const std::string& what, float* out) {
+    if (viewIndex < 0 || std::size_t(viewIndex) >= m.bufferViews.size()) fail(path, what + " has no buffer view");
+    const tinygltf::BufferView& view = m.bufferViews[std::size_t(viewIndex)];
     const tinygltf::Buffer& buffer = bufferOf(path, m, view);
-    const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * 4;
-    const std::size_t start = view.byteOffset + a.byteOffset;
-    if (a.count > 0 && start + stride * (a.count - 1) + std::size_t(components) * 4 > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
-        fail(path, "accessor " + std::to_string(index) + " reaches past its buffer");
-    std::vector<float> out(a.count * std::size_t(components));
-    for (std::size_t i = 0; i < a.count; ++i)
-        for (int c = 0; c < components; ++c) {
-            float v;
-            std::memcpy(&v, buffer.data.data() + start + i * stride + std::size_t(c) * 4, 4);
-            if (!std::isfinite(v)) fail(path, "accessor " + std::to_string(index) + ": a number that is not finite");
-            out[i * std::size_t(components) + std::size_t(c)] = v;
+    const std::size_t element = std::size_t(components * componentSize(type)), stride = view.byteStride ? view.byteStride : element;
+    const std::size_t begin = view.byteOffset + start;
+    if (count > 0 && begin + stride * (count - 1) + element > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
+        fail(path, what + " reaches past its buffer");
+    for (std::size_t i = 0; i < count; ++i)
+        for (int c = 0; c < components; ++c)
+            out[i * std::size_t(components) + std::size_t(c)] = componentValue(buffer.data.data() + begin + i * stride + std::size_t(c * componentSize(type)), type, normalized);
+}
+
+/// Reads accessor \p index as floats: count x components, sparse substitutions applied (an accessor
+/// with no buffer view starts as zeros, as the spec says). Checks bounds, types and finiteness.
+std::vector<float> readAccessor(const std::string& path, const tinygltf::Model& m, int index, int components, Numbers numbers) {
+    const std::string what = "accessors[" + std::to_string(index) + "]";
+    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, what + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
+    const bool isFloat = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    const bool integer = componentSize(a.componentType) > 0 && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && !isFloat;
+    if (!isFloat) {
+        if (numbers == Numbers::Floats || !integer) fail(path, what + ": expected floats");
+        if (numbers == Numbers::Normalized && !a.normalized) fail(path, what + ": expected floats or normalised integers");
+    }
+    if (tinygltf::GetNumComponentsInType(std::uint32_t(a.type)) != components)
+        fail(path, what + ": expected " + std::to_string(components) + " components");
+    std::vector<float> out(a.count * std::size_t(components), 0.0f);
+    if (a.bufferView >= 0 || !a.sparse.isSparse)
+        readElements(path, m, a.bufferView, a.byteOffset, a.count, a.componentType, a.normalized, components, what, out.data());
+    if (a.sparse.isSparse) {
+        // Sparse: count (index, value) pairs replace elements of the dense data
+        const auto count = std::size_t(std::max(a.sparse.count, 0));
+        const int indexType = a.sparse.indices.componentType;
+        if (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            fail(path, what + ".sparse.indices: expected unsigned integers");
+        std::vector<float> indices(count), values(count * std::size_t(components));
+        readElements(path, m, a.sparse.indices.bufferView, std::size_t(std::max(a.sparse.indices.byteOffset, 0)), count, indexType, false, 1,
+                     what + ".sparse.indices", indices.data());
+        readElements(path, m, a.sparse.values.bufferView, std::size_t(std::max(a.sparse.values.byteOffset, 0)), count, a.componentType, a.normalized,
+                     components, what + ".sparse.values", values.data());
+        for (std::size_t i = 0; i < count; ++i) {
+            const double target = indices[i];
+            if (!(target < double(a.count))) fail(path, what + ".sparse.indices: index " + std::to_string(std::uint64_t(target)) + " is out of range");
+            std::copy_n(values.begin() + std::ptrdiff_t(i * std::size_t(components)), components, out.begin() + std::ptrdiff_t(std::size_t(target) * std::size_t(components)));
         }
+    }
+    for (float v : out)
+        if (!std::isfinite(v)) fail(path, what + ": a number that is not finite");
     return out;
 }
 
-/// Reads accessor \p index as floats, count x \p components: floats as they are, normalised unsigned
-/// bytes and shorts mapped to [0, 1] (what TEXCOORD_n and COLOR_0 may be).
-std::vector<float> readNormalized(const std::string& path, const tinygltf::Model& m, int index, int components) {
-    if (index < 0 || std::size_t(index) >= m.accessors.size()) fail(path, "accessor " + std::to_string(index) + " does not exist");
-    const tinygltf::Accessor& a = m.accessors[std::size_t(index)];
-    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return readFloats(path, m, index, components);
-    const int size = a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ? 1 : a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2 : 0;
-    if (size == 0 || !a.normalized) fail(path, "accessor " + std::to_string(index) + ": expected floats or normalised unsigned bytes or shorts");
-    if (tinygltf::GetNumComponentsInType(std::uint32_t(a.type)) != components)
-        fail(path, "accessor " + std::to_string(index) + ": expected " + std::to_string(components) + " components");
-    if (a.bufferView < 0 || std::size_t(a.bufferView) >= m.bufferViews.size()) fail(path, "accessor " + std::to_string(index) + " has no buffer view");
-    const tinygltf::BufferView& view = m.bufferViews[std::size_t(a.bufferView)];
-    const tinygltf::Buffer& buffer = bufferOf(path, m, view);
-    const std::size_t element = std::size_t(components * size), stride = view.byteStride ? view.byteStride : element;
-    const std::size_t start = view.byteOffset + a.byteOffset;
-    if (a.count > 0 && start + stride * (a.count - 1) + element > std::min(buffer.data.size(), view.byteOffset + view.byteLength))
-        fail(path, "accessor " + std::to_string(index) + " reaches past its buffer");
-    std::vector<float> out(a.count * std::size_t(components));
-    const float scale = size == 1 ? 1.0f / 255 : 1.0f / 65535;
-    for (std::size_t i = 0; i < a.count; ++i)
-        for (int c = 0; c < components; ++c) {
-            std::uint16_t v = 0;
-            std::memcpy(&v, buffer.data.data() + start + i * stride + std::size_t(c * size), std::size_t(size));
-            out[i * std::size_t(components) + std::size_t(c)] = float(v) * scale;
-        }
-    return out;
+/// Reads accessor \p index as floats (or normalised integers, as the spec allows them nearly everywhere
+/// beside positions, normals and times; with KHR_mesh_quantization those too).
+std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m, int index, int components) {
+    return readAccessor(path, m, index, components, Numbers::Normalized);
 }
 
 /// The vertex attributes of a primitive beside its positions: TEXCOORD_0 and _1, TANGENT, COLOR_0.
@@ -98,7 +137,7 @@ void readAttributes(const std::string& path, const tinygltf::Model& model, const
     for (int set = 0; set < 2; ++set) {
         const int index = attribute(set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
         if (index < 0) continue;
-        const std::vector<float> uv = readNormalized(path, model, index, 2);
+        const std::vector<float> uv = readFloats(path, model, index, 2);
         for (std::size_t i = 0; i < uv.size(); i += 2) data.attributes.uv[set].emplace_back(uv[i], uv[i + 1]);
         check(data.attributes.uv[set].size(), set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
     }
@@ -114,7 +153,7 @@ void readAttributes(const std::string& path, const tinygltf::Model& model, const
     if (const int index = attribute("COLOR_0"); index >= 0) {
         const int components = tinygltf::GetNumComponentsInType(std::uint32_t(model.accessors.at(std::size_t(index)).type));
         if (components != 3 && components != 4) fail(path, "COLOR_0: expected 3 or 4 components");
-        const std::vector<float> c = readNormalized(path, model, index, components);
+        const std::vector<float> c = readFloats(path, model, index, components);
         for (std::size_t i = 0; i < c.size(); i += std::size_t(components))
             data.attributes.colors.emplace_back(c[i], c[i + 1], c[i + 2], components == 4 ? c[i + 3] : 1.0f);
         check(data.attributes.colors.size(), "COLOR_0");
@@ -306,6 +345,36 @@ Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const
     }
 }
 
+/// The morph weight channels of a sampler: one scalar channel per target (\p targets values per key,
+/// CUBICSPLINE as (in-tangents, values, out-tangents) blocks of \p targets)
+std::vector<ScalarChannel> weightChannels(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, std::size_t targets) {
+    const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 1);
+    const anim::Interpolation kind = interpolationOf(path, s.interpolation);
+    const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
+    if (values.size() != times.size() * targets * per) fail(path, "a morph weights sampler's output does not match its input and the mesh's targets");
+    std::vector<ScalarChannel> channels;
+    for (std::size_t target = 0; target < targets; ++target) {
+        std::vector<anim::Key<double>> keys;
+        for (std::size_t k = 0; k < times.size(); ++k) {
+            auto at = [&](std::size_t block) { return double(values[(k * per + block) * targets + target]); };
+            anim::Key<double> key;
+            key.time = times[k];
+            key.value = at(per == 3 ? 1 : 0);
+            if (per == 3) {
+                key.inTangent = at(0);
+                key.outTangent = at(2);
+            }
+            keys.push_back(key);
+        }
+        try {
+            channels.emplace_back(keys, anim::ChannelOptions{kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        } catch (const anim::ChannelError& e) {
+            fail(path, std::string("animation: ") + e.what());
+        }
+    }
+    return channels;
+}
+
 QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 4);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
@@ -334,6 +403,94 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }
+}
+
+/// The morph targets of a primitive (POSITION, NORMAL, TANGENT displacements) and the mesh's default
+/// weights, or null when it has none
+std::shared_ptr<const MorphTargets> readMorphTargets(const std::string& path, const tinygltf::Model& model, const tinygltf::Mesh& mesh,
+                                                     const tinygltf::Primitive& prim, std::size_t vertices, const std::string& where) {
+    if (prim.targets.empty()) return nullptr;
+    auto morph = std::make_shared<MorphTargets>();
+    for (std::size_t k = 0; k < prim.targets.size(); ++k) {
+        MorphTarget target;
+        for (const auto& [name, accessor] : prim.targets[k]) {
+            std::vector<glm::vec3>* list = name == "POSITION" ? &target.positions : name == "NORMAL" ? &target.normals : name == "TANGENT" ? &target.tangents : nullptr;
+            if (!list) continue;  // other attributes (TEXCOORD_n, COLOR_n) do not move the surface
+            const std::vector<float> xyz = readAccessor(path, model, accessor, 3, Numbers::Integers);
+            for (std::size_t i = 0; i < xyz.size(); i += 3) list->emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+            if (list->size() != vertices) fail(path, where + ".targets[" + std::to_string(k) + "]." + name + ": " + std::to_string(list->size()) +
+                                                         " displacements for " + std::to_string(vertices) + " vertices");
+        }
+        morph->targets.push_back(std::move(target));
+    }
+    morph->defaultWeights.assign(morph->targets.size(), 0.0);
+    if (!mesh.weights.empty()) {
+        if (mesh.weights.size() != morph->targets.size()) fail(path, where + ": the mesh has " + std::to_string(mesh.weights.size()) + " weights for " +
+                                                                     std::to_string(morph->targets.size()) + " morph targets");
+        for (std::size_t k = 0; k < mesh.weights.size(); ++k)
+            if (!std::isfinite(mesh.weights[k])) fail(path, where + ": a weight that is not finite");
+        morph->defaultWeights = mesh.weights;
+    }
+    return morph;
+}
+
+/// JOINTS_n and WEIGHTS_n of a skinned primitive (sets 0 and 1: 4 or 8 influences), weights normalised
+std::shared_ptr<const SkinWeights> readSkinWeights(const std::string& path, const tinygltf::Model& model, const tinygltf::Primitive& prim,
+                                                   std::size_t vertices, std::size_t jointCount, const std::string& where) {
+    auto weights = std::make_shared<SkinWeights>();
+    const bool eight = prim.attributes.count("JOINTS_1") && prim.attributes.count("WEIGHTS_1");
+    weights->influences = eight ? 8 : 4;
+    std::vector<std::vector<float>> joints, amounts;
+    for (int set = 0; set < (eight ? 2 : 1); ++set) {
+        const auto j = prim.attributes.find("JOINTS_" + std::to_string(set)), w = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+        if (j == prim.attributes.end() || w == prim.attributes.end()) fail(path, where + ": a skinned primitive without JOINTS_0 and WEIGHTS_0");
+        joints.push_back(readAccessor(path, model, j->second, 4, Numbers::Integers));
+        amounts.push_back(readFloats(path, model, w->second, 4));
+        if (joints.back().size() != vertices * 4 || amounts.back().size() != vertices * 4)
+            fail(path, where + ": JOINTS_" + std::to_string(set) + " or WEIGHTS_" + std::to_string(set) + " and POSITION differ in count");
+    }
+    const auto n = std::size_t(weights->influences);
+    weights->joints.resize(vertices * n);
+    weights->weights.resize(vertices * n);
+    for (std::size_t v = 0; v < vertices; ++v) {
+        double total = 0;
+        for (std::size_t k = 0; k < n; ++k) {
+            const float joint = joints[k / 4][4 * v + k % 4], amount = amounts[k / 4][4 * v + k % 4];
+            if (amount < 0) fail(path, where + ": vertex " + std::to_string(v) + " has a negative joint weight");
+            if (amount > 0 && !(joint < float(jointCount)))
+                fail(path, where + ": vertex " + std::to_string(v) + " names joint " + std::to_string(long(joint)) + " of a skin with " + std::to_string(jointCount));
+            weights->joints[v * n + k] = amount > 0 ? std::uint16_t(joint) : 0;
+            weights->weights[v * n + k] = amount;
+            total += amount;
+        }
+        // Normalised (the spec asks exporters for sums of 1; rounding and quantised weights miss it)
+        if (total > 0) for (std::size_t k = 0; k < n; ++k) weights->weights[v * n + k] = float(weights->weights[v * n + k] / total);
+        else weights->weights[v * n] = 1;
+    }
+    return weights;
+}
+
+/// A skin's joints (as the objects of their nodes) and inverse bind matrices
+std::shared_ptr<const Skin> readSkin(const std::string& path, const tinygltf::Model& model, int index, const std::map<int, int>& objectOfNode) {
+    const std::string where = "skins[" + std::to_string(index) + "]";
+    if (index < 0 || std::size_t(index) >= model.skins.size()) fail(path, where + " does not exist");
+    const tinygltf::Skin& gltfSkin = model.skins[std::size_t(index)];
+    auto skin = std::make_shared<Skin>();
+    if (gltfSkin.joints.empty()) fail(path, where + ".joints: a skin without joints");
+    if (gltfSkin.joints.size() > 65536) fail(path, where + ".joints: more than 65536 joints");
+    for (std::size_t j = 0; j < gltfSkin.joints.size(); ++j) {
+        const auto found = objectOfNode.find(gltfSkin.joints[j]);
+        if (found == objectOfNode.end()) fail(path, where + ".joints[" + std::to_string(j) + "]: node " + std::to_string(gltfSkin.joints[j]) + " does not exist");
+        skin->joints.push_back(found->second);
+    }
+    skin->inverseBind.assign(skin->joints.size(), glm::dmat4(1.0));
+    if (gltfSkin.inverseBindMatrices >= 0) {
+        const std::vector<float> m = readFloats(path, model, gltfSkin.inverseBindMatrices, 16);
+        if (m.size() != 16 * skin->joints.size()) fail(path, where + ".inverseBindMatrices: " + std::to_string(m.size() / 16) + " matrices for " +
+                                                        std::to_string(skin->joints.size()) + " joints");
+        for (std::size_t j = 0; j < skin->joints.size(); ++j) skin->inverseBind[j] = glm::dmat4(glm::make_mat4(m.data() + 16 * j));
+    }
+    return skin;
 }
 
 /// The files a glTF file refers to (buffers, images), each resolved by resolveModelReference: inside the
@@ -414,6 +571,12 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
     std::vector<ObjectDesc> objects;
     std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects
     std::map<int, std::vector<std::shared_ptr<const MeshData>>> meshCache;
+    struct DeformingPart {
+        std::size_t object;  // into objects
+        int node, mesh;
+        std::size_t primitive;
+    };
+    std::vector<DeformingPart> deforming;  // primitives with morph targets or a skin
     // Nodes in order; parents resolved after
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
         const tinygltf::Node& node = model.nodes[n];
@@ -483,6 +646,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             const bool hasMaterial = prim.material >= 0 && std::size_t(prim.material) < model.materials.size();
             part.material.kind = pbrMaterial(hasMaterial ? model.materials[std::size_t(prim.material)] : tinygltf::Material());
             if (hasMaterial) part.material.textures = gltfTextures(path, model, embedded, prim.material);
+            if (!prim.targets.empty() || node.skin >= 0) deforming.push_back({objects.size(), int(n), node.mesh, p});
             objects.push_back(part);
         }
     }
@@ -495,6 +659,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         ObjectDesc& o = objects[std::size_t(objectOfNode[int(n)] - firstIndex)];
         if (o.parent < 0) o.parent = parentIndex;
     }
+    std::map<int, std::vector<ScalarChannel>> nodeWeights;  // animated morph weights by node
     // Animations: every channel of every animation, on its node's object
     for (const tinygltf::Animation& animation : model.animations)
         for (const tinygltf::AnimationChannel& channel : animation.channels) {
@@ -505,8 +670,62 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler);
             else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler);
             else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler);
-            // "weights" (morph targets): not imported
+            else if (channel.target_path == "weights") {
+                const tinygltf::Node& node = model.nodes[std::size_t(channel.target_node)];
+                std::size_t targets = 0;
+                if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size())
+                    for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) targets = std::max(targets, prim.targets.size());
+                if (targets == 0) fail(path, "an animation of morph weights targets node " + std::to_string(channel.target_node) + ", whose mesh has no morph targets");
+                nodeWeights[channel.target_node] = weightChannels(path, model, sampler, targets);
+            }
         }
+
+    // Deforming primitives: morph targets and skins, shared where nothing of a node's own animates them
+    std::map<int, std::shared_ptr<const Skin>> skins;
+    std::map<std::tuple<int, std::size_t, int>, std::shared_ptr<const Deformer>> shared;
+    for (const DeformingPart& d : deforming) {
+        const tinygltf::Node& node = model.nodes[std::size_t(d.node)];
+        const tinygltf::Mesh& mesh = model.meshes[std::size_t(d.mesh)];
+        const tinygltf::Primitive& prim = mesh.primitives[d.primitive];
+        const std::string where = "meshes[" + std::to_string(d.mesh) + "].primitives[" + std::to_string(d.primitive) + "]";
+        ObjectDesc& part = objects[d.object];
+        const auto animated = nodeWeights.find(d.node);
+        const bool own = animated != nodeWeights.end() || !node.weights.empty();
+        const auto key = std::make_tuple(d.mesh, d.primitive, node.skin);
+        if (!own && shared.count(key)) {
+            part.deformer = shared[key];
+            continue;
+        }
+        auto deformer = std::make_shared<Deformer>();
+        deformer->base = part.shape.mesh();
+        const std::size_t vertices = deformer->base->positions.size();
+        deformer->morph = readMorphTargets(path, model, mesh, prim, vertices, where);
+        if (deformer->morph) {
+            const std::size_t targets = deformer->morph->targets.size();
+            if (animated != nodeWeights.end()) {
+                deformer->weights.assign(animated->second.begin(), animated->second.begin() + std::ptrdiff_t(std::min(targets, animated->second.size())));
+                deformer->weights.resize(targets, ScalarChannel(0.0));
+            } else if (!node.weights.empty()) {
+                if (node.weights.size() != targets) fail(path, "nodes[" + std::to_string(d.node) + "].weights: " + std::to_string(node.weights.size()) +
+                                                                " weights for " + std::to_string(targets) + " morph targets");
+                for (double w : node.weights) {
+                    if (!std::isfinite(w)) fail(path, "nodes[" + std::to_string(d.node) + "].weights: a weight that is not finite");
+                    deformer->weights.emplace_back(w);
+                }
+            }
+        }
+        if (node.skin >= 0) {
+            auto& skin = skins[node.skin];
+            if (!skin) skin = readSkin(path, model, node.skin, objectOfNode);
+            deformer->skin = skin;
+            deformer->skinWeights = readSkinWeights(path, model, prim, vertices, skin->joints.size(), where);
+            deformer->space = parentIndex;  // the joints place the mesh, in the import root's space
+        }
+        if (!deformer->morph && !deformer->skin) continue;
+        checkDeformer(*deformer, std::size_t(firstIndex) + objects.size(), path + ": " + where);
+        part.deformer = deformer;
+        if (!own) shared[key] = deformer;
+    }
     return objects;
 }
 

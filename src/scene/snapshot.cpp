@@ -7,6 +7,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
+#include <map>
 
 namespace keyray::scene {
 namespace {
@@ -123,6 +124,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
     const std::vector<glm::dmat4> world = worldTransforms(scene, time);
 
     snapshot.objects.reserve(scene.objects.size());
+    std::map<const Deformer*, std::shared_ptr<const DeformedMesh>> deformedMeshes;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const ObjectDesc& desc = scene.objects[i];
         ObjectState object;
@@ -132,6 +134,13 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
         for (int p = desc.parent; p >= 0 && object.visible; p = scene.objects[std::size_t(p)].parent)
             object.visible = scene.objects[std::size_t(p)].visible.value(time) >= 0.5;
         object.material = evaluateMaterial(desc.material, time);
+        if (desc.deformer) {
+            // Each distinct deformer once; a skinned mesh is placed by its space, not by its own node
+            auto& deformed = deformedMeshes[desc.deformer.get()];
+            if (!deformed) deformed = std::make_shared<const DeformedMesh>(deformMesh(*desc.deformer, world, time));
+            object.deformed = deformed;
+            if (desc.deformer->skin) object.worldFromObject = desc.deformer->space >= 0 ? world[std::size_t(desc.deformer->space)] : glm::dmat4(1.0);
+        }
         snapshot.objects.push_back(object);
     }
     snapshot.camera = evaluateCamera(scene, world, frame, time);

@@ -76,6 +76,8 @@ struct UpdateStats {
     double updateSeconds = 0;  ///< setting transforms and flags
     double commitSeconds = 0;  ///< rtcCommitScene of the top level
     std::size_t changed = 0;   ///< instances whose transform or visibility changed
+    double deformSeconds = 0;  ///< writing deformed vertices and refitting their BVHs
+    std::size_t deformed = 0;  ///< deforming prototypes refitted
 };
 
 class RenderScene {
@@ -85,7 +87,9 @@ public:
     RenderScene(const RenderScene&) = delete;
     RenderScene& operator=(const RenderScene&) = delete;
 
-    /// Brings the instances to \p frame and recommits the top level.
+    /// Brings the instances to \p frame and recommits the top level. Deforming meshes (objects with a
+    /// scene::Deformer) get \p frame's vertices written into their Embree buffers and their BVHs refitted
+    /// (RTC_BUILD_QUALITY_REFIT: the topology is fixed); objects sharing a Deformer share one prototype.
     UpdateStats update(const scene::FrameSnapshot& frame);
 
     /// Closest hit along origin + t dir for t in (0, tfar); direction need not be unit. \p coherent tells
@@ -116,7 +120,9 @@ public:
     static void surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]);
 
 private:
-    int addPrototype(const scene::ShapeDesc& shape);
+    int addPrototype(const scene::ShapeDesc& shape, const scene::Deformer* deformer = nullptr);
+    /// Writes the frame's deformed vertices of every deforming prototype and refits it.
+    void updateDeformed(const scene::FrameSnapshot& frame, UpdateStats& stats);
     /// Fills \p hit from Embree's answer for a ray that hit.
     void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
                      glm::vec3 ng, float u, float v, SurfaceHit& hit) const;
@@ -128,6 +134,18 @@ private:
     std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
     std::vector<Prototype> prototypes_;
     std::vector<RTCScene> prototypeScenes_;
+    /// A deforming prototype: its Deformer, an object that uses it (where the snapshot has its
+    /// vertices), the base-mesh vertex of each prototype vertex, and the vertices last written
+    struct DeformingPrototype {
+        int prototype = 0;
+        const scene::Deformer* deformer = nullptr;
+        int object = -1;
+        std::vector<unsigned> baseVertex;
+        bool flat = false;  ///< the base mesh has no normals: one vertex per corner, normals per triangle
+        std::shared_ptr<const scene::DeformedMesh> last;
+    };
+    std::vector<DeformingPrototype> deforming_;
+    std::vector<const scene::Deformer*> prototypeDeformers_;  // parallel to prototypes_; null for rigid shapes
     RTCScene top_ = nullptr;
     std::vector<RTCGeometry> instanceGeometries_;
     std::vector<Instance> instances_;

@@ -6,6 +6,7 @@
 
 #include <glm/mat4x4.hpp>
 
+#include <memory>
 #include <vector>
 
 namespace keyray::scene {
@@ -28,6 +29,9 @@ struct ObjectState {
     glm::dmat4 worldFromObject{1.0};
     bool visible = true;
     MaterialState material;
+    /// The vertices of a deforming mesh at this time (objects with a Deformer; shared by the objects
+    /// that share one), else null. worldFromObject then places these vertices.
+    std::shared_ptr<const DeformedMesh> deformed;
 };
 
 /// A light's values at one time: the State of its kind.
