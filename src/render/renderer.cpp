@@ -171,6 +171,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
         stats.movingInstances += instance.motionSteps > 1;
         stats.motionSteps = std::max(stats.motionSteps, instance.motionSteps);
     }
+    stats.motionSteps = std::max(stats.motionSteps, stats.update.deformedSteps);
 
     start = std::chrono::steady_clock::now();
     const LightSet lights(frame, *renderScene_, environmentMap_.get(), textures_.get());

@@ -4,6 +4,7 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/render/camera.hpp>
+#include <keyray/render/render_scene.hpp>
 #include <keyray/render/renderer.hpp>
 #include <keyray/scene/loader.hpp>
 
@@ -242,6 +243,97 @@ TEST(DepthOfField, PolygonalApertureIsUniformOnThePolygon) {
         inner += std::max(std::fabs(p.x), std::fabs(p.y)) < std::sqrt(0.5f) / 2;
     }
     EXPECT_NEAR(inner / 4096.0, 0.25, 0.02);
+}
+
+}  // namespace
+}  // namespace keyray::render
+
+namespace keyray::render {
+namespace {
+
+// The Embree side: rays at shutter times 0, 1/2 and 1 meet moving and deforming shapes where the
+// channels put them at those times
+
+TEST(MotionBlur, RaysAtShutterTimesMeetObjectsWhereTheChannelsPutThem) {
+    // fps 1: frame 1 is 0 s, frame 2 is 1 s; a ball moving 1 along z, a box spinning about its own
+    // centre, and a child on a pivot turning a quarter turn
+    const scene::SceneDesc s = parse(
+        "keyray: 1\n"
+        "render: {fps: 1, frames: [1, 2]}\n"
+        "objects:\n"
+        "  - {name: ball, shape: {type: sphere, radius: 0.5}, position: {keys: [[1, [0, 0, 0]], [2, [0, 0, 1]]]}}\n"
+        "  - {name: spinner, shape: {type: box, size: [2, 0.2, 0.2]}, position: [5, 0, 0], rotation: {keys: [[1, [0, 0, 0]], [2, [0, 0, 90]]]}}\n"
+        "  - {name: pivot, position: [10, 0, 0], rotation: {keys: [[1, [0, 0, 0]], [2, [0, 90, 0]]]}}\n"
+        "  - {name: moon, parent: pivot, shape: {type: sphere, radius: 0.1}, position: [2, 0, 0]}\n");
+    EmbreeDevice device;
+    RenderScene scene(s, device);
+    scene.update(scene::evaluate(s, 1.5), ShutterTimes{0, 1, 0});
+    const std::vector<Instance>& instances = scene.instances();
+    ASSERT_EQ(instances.size(), 3u);
+    EXPECT_EQ(instances[0].motionSteps, 2);  // a straight line
+    EXPECT_EQ(instances[1].motionSteps, 2);  // a turn about its own centre: slerp is exact
+    EXPECT_GT(instances[2].motionSteps, 2);  // an orbit: its translation is an arc
+    for (const float time : {0.0f, 0.5f, 1.0f}) {
+        SurfaceHit hit;
+        ASSERT_TRUE(scene.intersect({0, 0, -5}, {0, 0, 1}, 100, hit, false, time));
+        EXPECT_NEAR(hit.distance, 4.5 + time, 1e-4) << time;
+        // Every instance's transform at this time is the channels' own
+        const std::vector<glm::dmat4> world = scene::worldTransforms(s, time);
+        for (std::size_t i = 0; i < instances.size(); ++i) {
+            const glm::mat4 embree = scene.worldFromObjectAt(unsigned(i), time), truth(world[std::size_t(instances[i].object)]);
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) EXPECT_NEAR(embree[c][r], truth[c][r], instances[i].object == 3 && time == 0.5f ? 2e-3 : 1e-5) << i << " " << time;
+        }
+    }
+    // The bar's end, 1 from its centre, is at 45 degrees half way: on the arc, not the chord (0.707)
+    SurfaceHit hit;
+    const float c = std::sqrt(0.5f) * 0.95f;
+    EXPECT_TRUE(scene.intersect({5 + c, c, -5}, {0, 0, 1}, 100, hit, false, 0.5f));
+    // The shutter closed again: one transform each
+    scene.update(scene::evaluate(s, 1.5));
+    for (const Instance& instance : scene.instances()) EXPECT_EQ(instance.motionSteps, 1);
+}
+
+TEST(DeformationBlur, RaysAtShutterTimesMeetTheMeshAsItDeforms) {
+    // A unit square at z = 0 whose one morph target lifts it by 1 along z, weight 0 at 0 s and 1 at 1 s
+    auto base = std::make_shared<shapes::MeshData>();
+    base->positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    base->normals.assign(4, glm::vec3(0, 0, -1));
+    base->indices = {0, 2, 1, 0, 3, 2};
+    auto morph = std::make_shared<scene::MorphTargets>();
+    morph->targets.push_back({std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), {}, {}});
+    morph->defaultWeights = {0};
+    auto deformer = std::make_shared<scene::Deformer>();
+    deformer->base = base;
+    deformer->morph = morph;
+    std::vector<anim::Key<double>> keys(2);
+    keys[1].time = keys[1].value = 1;
+    deformer->weights.emplace_back(keys, anim::ChannelOptions{anim::Interpolation::Linear});
+    scene::SceneDesc s;
+    s.render.fps = 1;
+    shapes::Mesh mesh;
+    mesh.file = "square";
+    mesh.mesh = base;
+    scene::ObjectDesc o;
+    o.name = "square";
+    o.shape.kind = mesh;
+    o.deformer = deformer;
+    s.objects.push_back(o);
+
+    EmbreeDevice device;
+    RenderScene scene(s, device);
+    const UpdateStats stats = scene.update(scene::evaluate(s, 1.5), ShutterTimes{0, 1, 0});
+    EXPECT_EQ(stats.deformedSteps, 2);  // linear in time: two buffers are exact
+    for (const float time : {0.0f, 0.25f, 0.5f, 1.0f}) {
+        SurfaceHit hit;
+        ASSERT_TRUE(scene.intersect({0.3f, 0.6f, -5}, {0, 0, 1}, 100, hit, false, time));
+        EXPECT_NEAR(hit.distance, 5 + time, 1e-5) << time;
+    }
+    // Closed again: the frame's vertices only
+    scene.update(scene::evaluate(s, 1.5));
+    SurfaceHit hit;
+    ASSERT_TRUE(scene.intersect({0.3f, 0.6f, -5}, {0, 0, 1}, 100, hit));
+    EXPECT_NEAR(hit.distance, 5.5, 1e-5);
 }
 
 }  // namespace

@@ -91,6 +91,9 @@ struct UpdateStats {
     double updateSeconds = 0;  ///< setting transforms and flags
     double commitSeconds = 0;  ///< rtcCommitScene of the top level
     std::size_t changed = 0;   ///< instances whose transform or visibility changed
+    double deformSeconds = 0;  ///< writing deformed vertices and refitting their BVHs
+    std::size_t deformed = 0;  ///< deforming prototypes refitted
+    int deformedSteps = 0;     ///< the most vertex buffers a deforming mesh got across an open shutter
 };
 
 class RenderScene {
@@ -100,7 +103,9 @@ public:
     RenderScene(const RenderScene&) = delete;
     RenderScene& operator=(const RenderScene&) = delete;
 
-    /// Brings the instances to \p frame and recommits the top level.
+    /// Brings the instances to \p frame and recommits the top level. Deforming meshes (objects with a
+    /// scene::Deformer) get \p frame's vertices written into their Embree buffers and their BVHs refitted
+    /// (RTC_BUILD_QUALITY_REFIT: the topology is fixed); objects sharing a Deformer share one prototype.
     UpdateStats update(const scene::FrameSnapshot& frame);
     /// The same with the shutter open: every object that moves inside it gets its transforms at
     /// \p shutter's time steps (rotations interpolated along arcs: Embree's quaternion decomposition).
@@ -142,7 +147,12 @@ public:
     static void surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]);
 
 private:
-    int addPrototype(const scene::ShapeDesc& shape);
+    int addPrototype(const scene::ShapeDesc& shape, const scene::Deformer* deformer = nullptr);
+    /// Writes the frame's deformed vertices of every deforming prototype and refits it.
+    /// With \p shutter, a mesh that deforms inside it gets vertex buffers at the shutter's steps.
+    void updateDeformed(const scene::FrameSnapshot& frame, UpdateStats& stats, const ShutterTimes* shutter);
+    /// Writes \p steps (vertices of the prototype at each time step; one step: no deformation blur).
+    void setDeformedSteps(int prototype, const std::vector<std::vector<glm::vec3>>& steps);
     /// Fills \p hit from Embree's answer for a ray that hit.
     void completeHit(const glm::vec3& origin, const glm::vec3& direction, float t, unsigned instance, unsigned primitive,
                      glm::vec3 ng, float u, float v, SurfaceHit& hit, float time) const;
@@ -158,6 +168,19 @@ private:
     std::vector<scene::ShapeDesc> shapes_;  // parallel to prototypes_, for sharing
     std::vector<Prototype> prototypes_;
     std::vector<RTCScene> prototypeScenes_;
+    /// A deforming prototype: its Deformer, an object that uses it (where the snapshot has its
+    /// vertices), the base-mesh vertex of each prototype vertex, and the vertices last written
+    struct DeformingPrototype {
+        int prototype = 0;
+        const scene::Deformer* deformer = nullptr;
+        int object = -1;
+        std::vector<unsigned> baseVertex;
+        bool flat = false;  ///< the base mesh has no normals: one vertex per corner, normals per triangle
+        std::shared_ptr<const scene::DeformedMesh> last;
+        int motionSteps = 1;  ///< vertex buffers Embree has across the shutter
+    };
+    std::vector<DeformingPrototype> deforming_;
+    std::vector<const scene::Deformer*> prototypeDeformers_;  // parallel to prototypes_; null for rigid shapes
     RTCScene top_ = nullptr;
     std::vector<RTCGeometry> instanceGeometries_;
     std::vector<Instance> instances_;
