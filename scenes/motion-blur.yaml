@@ -22,7 +22,7 @@ camera:
   focus: hub
 environment: {type: gradient, top: [0.35, 0.45, 0.65], bottom: [0.08, 0.08, 0.1]}
 materials:
-  blade: {type: metal, color: [0.9, 0.75, 0.4], roughness: 0.3}
+  blade: {type: diffuse, color: [0.9, 0.75, 0.4]}
   floor: {type: diffuse, color: [0.5, 0.5, 0.5]}
 lights:
   - {name: key, type: point, position: [3, 6, -4], intensity: 120}
@@ -44,7 +44,7 @@ objects:
     position:
       interpolation: linear
       extrapolate: cycle
-      keys: [[1, [-4, 0.25, -1.5]], [12, [4, 0.25, -1.5]]]   # 0.73 units a frame
+      keys: [[1, [-4, 0.25, -1.5]], [12, [4, 0.25, -1.5]], [23, [-4, 0.25, -1.5]]]   # 0.73 units a frame, there and back
   - name: pivot
     position: [0, 1.2, 1.5]
     rotation: {extrapolate: linear, keys: [[1, [0, 0, 0]], [2, [0, 15, 0]]]}

@@ -69,8 +69,9 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];
                 }
-                values[11] = std::clamp(p.motion.x / c, -kHalfMax, kHalfMax);
-                values[12] = std::clamp(p.motion.y / c, -kHalfMax, kHalfMax);
+                const glm::vec2 motion = motionAt(x, y) ? *motionAt(x, y) / c : glm::vec2(0);
+                values[11] = std::clamp(motion.x, -kHalfMax, kHalfMax);
+                values[12] = std::clamp(motion.y, -kHalfMax, kHalfMax);
             }
             image.setpixel(x, y, values.data());
         }

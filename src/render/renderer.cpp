@@ -15,6 +15,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
+#include <vector>
 
 namespace keyray::render {
 namespace {
@@ -180,12 +183,31 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
     if (blur) tracer.setShutter(scene_, openSeconds, closeSeconds);
     const bool needLens = camera.hasLens() || cameraMotion.at(0).lensRadius > 0 || cameraMotion.at(1).lensRadius > 0;
+    // Lights (and the environment, and what emissive objects emit) at the ray's time: with the shutter
+    // open, the scene evaluated at the middles of kLightSlices equal slices of it, each with its light
+    // set; a path uses its time's slice, so a light changing inside the shutter blends
+    constexpr int kLightSlices = 8;
+    std::vector<scene::FrameSnapshot> sliceFrames;
+    std::vector<std::unique_ptr<LightSet>> sliceLights;
+    std::vector<std::unique_ptr<PathTracer>> sliceTracers;
+    if (blur) {
+        sliceFrames.reserve(kLightSlices);  // the light sets and tracers keep pointers into them
+        for (int j = 0; j < kLightSlices; ++j) {
+            sliceFrames.push_back(scene::evaluate(scene_, frameNumber + shutter.open + (shutter.close - shutter.open) * (j + 0.5) / kLightSlices));
+            sliceLights.push_back(std::make_unique<LightSet>(sliceFrames.back(), *renderScene_, environmentMap_.get(), textures_.get()));
+            sliceTracers.push_back(std::make_unique<PathTracer>(*renderScene_, *sliceLights.back(), sliceFrames.back(), scene_.render.maxBounces, *textures_, footprint));
+            sliceTracers.back()->setShutter(scene_, openSeconds, closeSeconds);
+        }
+    }
+    auto tracerAt = [&](float time) -> const PathTracer& {
+        return blur ? *sliceTracers[std::size_t(std::min(kLightSlices - 1, int(time * kLightSlices)))] : tracer;
+    };
     const std::optional<MotionVectors> vectors =
         settings_.aovs ? std::optional<MotionVectors>(motionVectors(scene_, *renderScene_, frameNumber, width_, height_)) : std::nullopt;
     const scene::PixelFilter filter = scene_.render.filter;
     const std::uint64_t frameKey = settings_.fixedNoise ? 0 : std::uint64_t(std::llround(frameNumber * 1024.0));
 
-    Film film(width_, height_);
+    Film film(width_, height_, settings_.aovs);
     const int tilesX = (width_ + kTileSize - 1) / kTileSize, tilesY = (height_ + kTileSize - 1) / kTileSize;
     const std::size_t tileCount = std::size_t(tilesX) * std::size_t(tilesY);
     std::vector<RayCounts> tileRays(tileCount);
@@ -249,7 +271,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                             if (found[k]) primary[k].hit = hits[k];
                             Rng rng(seed_, frameKey, pixelIndex[k], std::uint64_t(s));
                             FirstHit first;
-                            const glm::vec3 l = tracer.radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr, times[k]);
+                            const glm::vec3 l = tracerAt(times[k]).radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr, times[k]);
                             if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
                                 ++dropped;
                                 continue;
@@ -267,7 +289,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                                     const glm::vec4 local = glm::inverse(renderScene_->worldFromObjectAt(i, times[k])) * glm::vec4(hits[k].position, 1);
                                     const glm::vec2 motion = vectors->cameraAfter->project(glm::vec3(vectors->after[i] * local)) -
                                                              vectors->cameraBefore->project(glm::vec3(vectors->before[i] * local));
-                                    if (std::isfinite(motion.x) && std::isfinite(motion.y)) pixel.motion += motion;
+                                    if (std::isfinite(motion.x) && std::isfinite(motion.y)) *film.motionAt(bx + (k & 3), by + (k >> 2)) += motion;
                                 }
                             }
                         }

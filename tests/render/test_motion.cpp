@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -54,12 +56,12 @@ double secondMoment(const Film& film, double cx, double cy) {
 
 // An emissive ball 10 pixels across crossing a 96 x 16 frame at 60 pixels per frame (6 units a frame at
 // depth 10, where tan(fov / 2) = 0.08 makes 10 pixels a unit), centred at frame 2
-std::string crossingBall(const std::string& shutter) {
+std::string crossingBall(const std::string& shutter, const std::string& lens = "") {
     return "keyray: 1\n"
            "render: {resolution: [96, 16], frames: [1, 3], spp: 256, max_bounces: 0, filter: box" +
            shutter +
            "}\n"
-           "camera: {position: [0, 0, -10], look_at: [0, 0, 0], fov: 9.148695}\n"
+           "camera: {position: [0, 0, -10], look_at: [0, 0, 0], fov: 9.148695" + lens + "}\n"
            "objects:\n"
            "  - name: ball\n"
            "    shape: {type: sphere, radius: 0.5}\n"
@@ -137,10 +139,47 @@ TEST(MotionVectors, CrossingBallMovesSixtyPixelsAFrameOnScreen) {
         ASSERT_GT(centre.coverage, 0u);
         const float depth = centre.depth / float(centre.coverage);
         EXPECT_GT(depth, 9.45f);
-        EXPECT_NEAR(centre.motion.x / float(centre.coverage), -600 / depth, 0.3f);
-        EXPECT_NEAR(centre.motion.y / float(centre.coverage), 0.0f, 0.5f);
-        EXPECT_EQ(film.at(2, 2).motion, glm::vec2(0));  // nothing there
+        ASSERT_NE(film.motionAt(48, 8), nullptr);
+        EXPECT_NEAR(film.motionAt(48, 8)->x / float(centre.coverage), -600 / depth, 0.3f);
+        EXPECT_NEAR(film.motionAt(48, 8)->y / float(centre.coverage), 0.0f, 0.5f);
+        EXPECT_EQ(*film.motionAt(2, 2), glm::vec2(0));  // nothing there
     }
+}
+
+TEST(MotionBlur, PixelsAreTheSameForAnyThreadCountWithShutterAndLens) {
+    const scene::SceneDesc s = parse(crossingBall(", shutter: 0.5", ", lens_radius: 0.3, focus_distance: 8"));
+    auto withThreads = [&](int threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+        return renderFrame(s, 2);
+    };
+    const Film one = withThreads(1), two = withThreads(2);
+    for (int y = 0; y < one.height(); ++y)
+        for (int x = 0; x < one.width(); ++x) ASSERT_EQ(one.at(x, y).meanRadiance(), two.at(x, y).meanRadiance()) << x << ", " << y;
+}
+
+TEST(MotionBlur, LightChangingInsideTheShutterBlends) {
+    // A point light red until frame 2, blue from it (step); the shutter [-0.25, 0.25] about frame 2 sees
+    // each half the time, so the lit floor is the mean of the red-lit and the blue-lit one
+    auto scene = [](const std::string& shutter) {
+        return parse("keyray: 1\n"
+                     "render: {resolution: [24, 24], frames: [1, 3], spp: 64, max_bounces: 0" + shutter + "}\n"
+                     "camera: {position: [0, 3, -3], look_at: [0, 0, 0], fov: 40}\n"
+                     "lights: [{type: point, position: [0, 2, 0], intensity: 10,\n"
+                     "          color: {interpolation: step, keys: [[1, [1, 0, 0]], [2, [0, 0, 1]]]}}]\n"
+                     "objects: [{name: floor, shape: {type: plane, size: 20}}]\n");
+    };
+    auto mean = [](const Film& film) {
+        glm::dvec3 sum(0);
+        for (int y = 0; y < film.height(); ++y)
+            for (int x = 0; x < film.width(); ++x) sum += glm::dvec3(film.at(x, y).meanRadiance());
+        return sum / double(film.width() * film.height());
+    };
+    const glm::dvec3 red = mean(renderFrame(scene(""), 1.9)), blue = mean(renderFrame(scene(""), 2.1));
+    const glm::dvec3 blended = mean(renderFrame(scene(", shutter: [-0.25, 0.25]"), 2));
+    ASSERT_GT(red.x, 0.01);
+    ASSERT_GT(blue.z, 0.01);
+    EXPECT_NEAR(blended.x / red.x, 0.5, 0.03);
+    EXPECT_NEAR(blended.z / blue.z, 0.5, 0.03);
 }
 
 // A bar turning 180 degrees a frame about the view axis: with shutter 0.5 it sweeps a quarter turn

@@ -20,7 +20,6 @@ struct Pixel {
     std::uint32_t coverage = 0;  ///< samples whose camera ray hit a surface
     float depth = 0;     ///< sum of camera-space depth over covering samples
     glm::vec3 normal{0}, albedo{0};
-    glm::vec2 motion{0};  ///< sum over covering samples of screen motion, pixels per frame (with AOVs)
     /// Every kFlush samples the float sum moves here, so that millions of samples still add up (a float
     /// sum of 20 M samples of 0.3 came out 0.37)
     glm::dvec3 radianceFlushed{0};
@@ -43,17 +42,24 @@ struct Pixel {
 
 class Film {
 public:
-    Film(int width, int height) : width_(width), height_(height), pixels_(std::size_t(width) * std::size_t(height)) {}
+    /// With \p motionVectors, the film also keeps each pixel's sum of screen motion (the AOVs' motion.X/Y).
+    Film(int width, int height, bool motionVectors = false)
+        : width_(width), height_(height), pixels_(std::size_t(width) * std::size_t(height)),
+          motion_(motionVectors ? pixels_.size() : 0) {}
     /// About the most memory a frame of this size takes at once: the film, and the float images made
     /// from it to write a PNG or EXR.
     static std::size_t bytesNeeded(int width, int height, bool aovs) {
-        const std::size_t images = std::size_t(aovs ? kAovChannels : 4) * sizeof(float) + 2 * 3 * sizeof(float);
+        const std::size_t images = std::size_t(aovs ? kAovChannels : 4) * sizeof(float) + 2 * 3 * sizeof(float) + (aovs ? sizeof(glm::vec2) : 0);
         return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
     }
     int width() const { return width_; }
     int height() const { return height_; }
     Pixel& at(int x, int y) { return pixels_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
     const Pixel& at(int x, int y) const { return pixels_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
+    /// The sum over a pixel's covering samples of screen motion (pixels per frame), or null when the film
+    /// keeps no motion vectors.
+    glm::vec2* motionAt(int x, int y) { return motion_.empty() ? nullptr : &motion_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
+    const glm::vec2* motionAt(int x, int y) const { return const_cast<Film*>(this)->motionAt(x, y); }
 
     /// Mean linear radiance, RGB float.
     OIIO::ImageBuf linearImage() const;
@@ -74,6 +80,7 @@ public:
 private:
     int width_, height_;
     std::vector<Pixel> pixels_;
+    std::vector<glm::vec2> motion_;
 };
 
 }  // namespace keyray::render
