@@ -47,6 +47,7 @@ struct RenderOptions {
     bool denoise = false;
     std::string view, look;
     double exposure = std::nan("");
+    std::string shutter;  ///< --shutter (empty: the scene's render.shutter)
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

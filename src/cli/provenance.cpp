@@ -111,6 +111,7 @@ Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHa
     if (in.noTextures) provenance.insert(provenance.end() - 1, {"textures", "off"});  // only when off: earlier frames stay current
     if (in.display != "standard") provenance.insert(provenance.end() - 1, {"view", in.display});
     if (in.denoise) provenance.insert(provenance.end() - 1, {"denoise", "nlm"});
+    if (!in.shutter.empty()) provenance.insert(provenance.end() - 1, {"shutter", in.shutter});  // only when given, likewise
     return provenance;
 }
 

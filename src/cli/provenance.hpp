@@ -29,6 +29,7 @@ struct ProvenanceInputs {
     std::string embreeIsa;  ///< empty: Embree's choice
     std::string display = "standard";  ///< PNG: the view transform, look and exposure ("standard": the default)
     bool denoise = false;
+    std::string shutter;    ///< the command line's --shutter as open,close frames; empty: the scene's
 };
 
 /// The hash of what in \p scene's files affects pixels: its source file's bytes, plus the path, size

@@ -40,18 +40,19 @@ glm::vec3 Film::meanVariance(int x, int y) const {
 }
 
 std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs, bool denoised) {
-    std::vector<OIIO::TypeDesc> formats((aovs ? 14 : 4) + (denoised ? 3 : 0), OIIO::TypeDesc::HALF);
+    std::vector<OIIO::TypeDesc> formats((aovs ? kAovChannels : 4) + (denoised ? 3 : 0), OIIO::TypeDesc::HALF);
     if (aovs) formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
     return formats;
 }
 
 OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised) const {
-    const int channels = (aovs ? 14 : 4) + (denoised ? 3 : 0);
+    const int channels = (aovs ? kAovChannels : 4) + (denoised ? 3 : 0);
     OIIO::ImageSpec spec(width_, height_, channels, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A"};
     spec.alpha_channel = 3;
     if (aovs) {
-        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R", "variance.G", "variance.B"})
+        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R", "variance.G", "variance.B", "motion.X",
+                                 "motion.Y"})
             spec.channelnames.push_back(name);
         spec.z_channel = 4;
     }
@@ -82,6 +83,9 @@ OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised)
                     values[std::size_t(8 + i)] = albedo[i];
                     values[std::size_t(11 + i)] = std::min(variance[i], kHalfMax);
                 }
+                const glm::vec2 motion = motionAt(x, y) ? *motionAt(x, y) / c : glm::vec2(0);
+                values[14] = std::clamp(motion.x, -kHalfMax, kHalfMax);
+                values[15] = std::clamp(motion.y, -kHalfMax, kHalfMax);
             }
             if (denoised)
                 for (int i = 0; i < 3; ++i) values[std::size_t(channels - 3 + i)] = std::min(noisy[i], kHalfMax);

@@ -6,7 +6,9 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace keyray::scene {
 namespace {
@@ -39,11 +41,16 @@ CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>
         camera.up = std::cos(roll) * upright - std::sin(roll) * right;
     }
     camera.fovDegrees = desc.fov.value(time);
+    // The thin lens: a radius given, or the focal length over twice the f-number (millimetres to metres)
+    if (desc.lensRadius) camera.lensRadius = std::max(0.0, desc.lensRadius->value(time));
+    else if (desc.aperture) camera.lensRadius = desc.focalLength.value(time) / (2000 * std::max(desc.aperture->value(time), 1e-6));
+    const glm::dvec3 focusPoint = desc.focusObject >= 0 ? glm::dvec3(world[std::size_t(desc.focusObject)][3]) : target;
+    camera.focusDistance = desc.focusDistance && desc.focusObject < 0 ? desc.focusDistance->value(time)
+                                                                      : glm::dot(focusPoint - camera.position, camera.forward);
+    camera.focusDistance = std::max(camera.focusDistance, 1e-6);
+    camera.blades = desc.blades;
+    camera.bladeRotation = desc.bladeRotation.value(time);
     return camera;
-}
-
-MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
-    return std::visit([time](const auto& kind) -> MaterialState { return kind.evaluate(time); }, desc.kind);
 }
 
 LightState evaluateLight(const LightDesc& desc, double time) {
@@ -51,6 +58,14 @@ LightState evaluateLight(const LightDesc& desc, double time) {
 }
 
 }  // namespace
+
+MaterialState evaluateMaterial(const MaterialDesc& desc, double time) {
+    return std::visit([time](const auto& kind) -> MaterialState { return kind.evaluate(time); }, desc.kind);
+}
+
+CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>& world, double frame) {
+    return evaluateCamera(scene, world, frame, scene.render.timeOfFrame(frame));
+}
 
 glm::dvec3 emission(const MaterialState& material) {
     return std::visit([](const auto& state) { return state.emission(); }, material);
@@ -123,6 +138,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
     const std::vector<glm::dmat4> world = worldTransforms(scene, time);
 
     snapshot.objects.reserve(scene.objects.size());
+    std::map<const Deformer*, std::shared_ptr<const DeformedMesh>> deformedMeshes;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const ObjectDesc& desc = scene.objects[i];
         ObjectState object;
@@ -132,6 +148,13 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
         for (int p = desc.parent; p >= 0 && object.visible; p = scene.objects[std::size_t(p)].parent)
             object.visible = scene.objects[std::size_t(p)].visible.value(time) >= 0.5;
         object.material = evaluateMaterial(desc.material, time);
+        if (desc.deformer) {
+            // Each distinct deformer once; a skinned mesh is placed by its space, not by its own node
+            auto& deformed = deformedMeshes[desc.deformer.get()];
+            if (!deformed) deformed = std::make_shared<const DeformedMesh>(deformMesh(*desc.deformer, world, time));
+            object.deformed = deformed;
+            if (desc.deformer->skin) object.worldFromObject = desc.deformer->space >= 0 ? world[std::size_t(desc.deformer->space)] : glm::dmat4(1.0);
+        }
         snapshot.objects.push_back(object);
     }
     snapshot.camera = evaluateCamera(scene, world, frame, time);

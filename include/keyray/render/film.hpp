@@ -7,6 +7,7 @@
 
 #include <keyray/core/view_transform.hpp>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <cstdint>
@@ -45,17 +46,24 @@ struct Pixel {
 
 class Film {
 public:
-    Film(int width, int height) : width_(width), height_(height), pixels_(std::size_t(width) * std::size_t(height)) {}
+    /// With \p motionVectors, the film also keeps each pixel's sum of screen motion (the AOVs' motion.X/Y).
+    Film(int width, int height, bool motionVectors = false)
+        : width_(width), height_(height), pixels_(std::size_t(width) * std::size_t(height)),
+          motion_(motionVectors ? pixels_.size() : 0) {}
     /// About the most memory a frame of this size takes at once: the film, and the float images made
     /// from it to write a PNG or EXR.
     static std::size_t bytesNeeded(int width, int height, bool aovs) {
-        const std::size_t images = (aovs ? 14 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
+        const std::size_t images = std::size_t(aovs ? kAovChannels : 4) * sizeof(float) + 2 * 3 * sizeof(float) + (aovs ? sizeof(glm::vec2) : 0);
         return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
     }
     int width() const { return width_; }
     int height() const { return height_; }
     Pixel& at(int x, int y) { return pixels_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
     const Pixel& at(int x, int y) const { return pixels_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
+    /// The sum over a pixel's covering samples of screen motion (pixels per frame), or null when the film
+    /// keeps no motion vectors.
+    glm::vec2* motionAt(int x, int y) { return motion_.empty() ? nullptr : &motion_[std::size_t(y) * std::size_t(width_) + std::size_t(x)]; }
+    const glm::vec2* motionAt(int x, int y) const { return const_cast<Film*>(this)->motionAt(x, y); }
 
     /// Mean linear radiance, RGB float.
     OIIO::ImageBuf linearImage() const;
@@ -63,8 +71,10 @@ public:
     /// view transform, dithered (io::displayImage).
     OIIO::ImageBuf displayImage(const ViewSettings& view, const std::vector<glm::vec3>* denoised = nullptr) const;
     /// R, G, B, A (coverage) and, with aovs, Z (camera depth; kMissDepth where nothing was hit), N.X N.Y
-    /// N.Z (world normal), albedo.R/G/B and variance.R/G/B (of the mean radiance), all linear. With
-    /// \p denoised, R, G, B are those values and the mean radiance follows as noisy.R/G/B.
+    /// N.Z (world normal), albedo.R/G/B, variance.R/G/B (of the mean radiance) and motion.X/Y (where the
+    /// surface moves on screen, pixels per frame, x right and y down: its position half a frame later
+    /// minus half a frame earlier), all linear. With \p denoised, R, G, B are those values and the mean
+    /// radiance follows as noisy.R/G/B.
     OIIO::ImageBuf exrImage(bool aovs, const std::vector<glm::vec3>* denoised = nullptr) const;
     /// The file formats of exrImage's channels: half floats, but a 32-bit float depth.
     static std::vector<OIIO::TypeDesc> exrChannelFormats(bool aovs, bool denoised = false);
@@ -73,10 +83,13 @@ public:
     /// The depth of a pixel where nothing was hit: finite (Blender's convention), so that comparisons,
     /// which fail on infinities, still work.
     static constexpr float kMissDepth = 1e10f;
+    /// Channels of an EXR with AOVs.
+    static constexpr int kAovChannels = 16;
 
 private:
     int width_, height_;
     std::vector<Pixel> pixels_;
+    std::vector<glm::vec2> motion_;
 };
 
 }  // namespace keyray::render
