@@ -82,6 +82,7 @@ add_library(keyray_render STATIC
   src/render/integrator.cpp
   src/render/film.cpp
   src/render/renderer.cpp
+  src/render/adaptive.cpp
   src/render/texturing.cpp
 )
 # render reads images (environment maps, textures) through io, the one layer that knows OpenImageIO
@@ -171,7 +172,7 @@ if(KEYRAY_BUILD_TESTS)
     set_tests_properties(scene.large_obj PROPERTIES TIMEOUT 120)
   endif()
 
-  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp
+  add_executable(test_render tests/render/test_furnace.cpp tests/render/test_render_command.cpp tests/render/test_sampling.cpp tests/render/test_sampler.cpp
     tests/render/test_pbr.cpp
     tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)

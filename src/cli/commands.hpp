@@ -41,6 +41,10 @@ struct RenderOptions {
     /// --progress style name ("" chooses by terminal) and the --log-json file ("" for none)
     std::string progress, logJson;
     bool noTextures = false;
+    /// Sampling overrides of the scene's render settings ("" or < 0: the scene's)
+    std::string sampler;
+    double noiseThreshold = -1, clampIndirect = -1, filterGlossy = -1;
+    int minSpp = -1;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

@@ -105,6 +105,7 @@ Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHa
         {"scene", sceneHash},
     };
     if (in.noTextures) provenance.insert(provenance.end() - 1, {"textures", "off"});  // only when off: earlier frames stay current
+    if (!in.sampling.empty()) provenance.insert(provenance.end() - 1, {"sampling", in.sampling});
     return provenance;
 }
 

@@ -27,6 +27,7 @@ struct ProvenanceInputs {
     bool aovs = false, fixedNoise = false;
     bool noTextures = false;
     std::string embreeIsa;  ///< empty: Embree's choice
+    std::string sampling;   ///< the command line's sampling overrides (--sampler, --noise-threshold, ...), "" for none
 };
 
 /// The hash of what in \p scene's files affects pixels: its source file's bytes, plus the path, size

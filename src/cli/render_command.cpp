@@ -176,6 +176,25 @@ void checkFrameMemory(int width, int height, bool aovs, double maxMemoryGiB) {
     throw Error(ErrorKind::Data, message.str());
 }
 
+/// The mean samples per pixel of \p samples over a frame (adaptive sampling takes fewer than spp).
+double meanSpp(std::uint64_t samples, const render::RenderSettingsOverride& settings) {
+    return double(samples) / (double(settings.width) * double(settings.height));
+}
+
+/// The sampling options given on the command line, for the provenance ("" when none).
+std::string samplingOverrides(const RenderOptions& o) {
+    std::string text;
+    const auto add = [&](const char* name, double value) {
+        if (value >= 0) text += std::string(text.empty() ? "" : ",") + name + "=" + formatNumber(value);
+    };
+    if (!o.sampler.empty()) text += "sampler=" + o.sampler;
+    add("noise_threshold", o.noiseThreshold);
+    add("min_spp", o.minSpp);
+    add("clamp_indirect", o.clampIndirect);
+    add("filter_glossy", o.filterGlossy);
+    return text;
+}
+
 }  // namespace
 
 Command addRender(CLI::App& app) {
@@ -212,6 +231,14 @@ Command addRender(CLI::App& app) {
     c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
+    c->add_option("--sampler", o->sampler, "zsobol or independent (default: the scene's render.sampler)")->check(CLI::IsMember({"zsobol", "independent"}));
+    c->add_option("--noise-threshold", o->noiseThreshold, "Adaptive sampling: a pixel stops below this estimated error; 0 turns it off (default: the scene's)")
+        ->check(CLI::Range(0.0, 0.999999));
+    c->add_option("--min-spp", o->minSpp, "Adaptive sampling: samples every pixel takes first (default: the scene's; 0: automatic)")->check(CLI::Range(0, 1 << 20));
+    c->add_option("--clamp-indirect", o->clampIndirect, "Clamp each sample's indirect light to this (biased; 0: off; default: the scene's)")
+        ->check(CLI::NonNegativeNumber);
+    c->add_option("--filter-glossy", o->filterGlossy, "Roughen glossy lobes after a non-specular bounce to at least this roughness (biased; 0: off)")
+        ->check(CLI::NonNegativeNumber);
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(CLI::PositiveNumber);
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
@@ -229,6 +256,11 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.fixedNoise = options.fixedNoise;
     settings.noTextures = options.noTextures;
     settings.embreeIsa = options.embreeIsa;
+    if (!options.sampler.empty()) settings.sampler = options.sampler == "independent" ? scene::SamplerKind::Independent : scene::SamplerKind::ZSobol;
+    settings.noiseThreshold = options.noiseThreshold;
+    settings.minSpp = options.minSpp;
+    settings.clampIndirect = options.clampIndirect;
+    settings.filterGlossy = options.filterGlossy;
     if (!options.resolution.empty()) {
         const Resolution size = parseResolution(options.resolution);
         settings.width = size.width;
@@ -313,6 +345,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     inputs.aovs = options.aovs;
     inputs.fixedNoise = options.fixedNoise;
     inputs.noTextures = options.noTextures;
+    inputs.sampling = samplingOverrides(options);
     inputs.embreeIsa = options.embreeIsa;
     const std::string sceneHash = sceneContentHash(scene);
     std::vector<PlannedFrame> plan;
@@ -396,7 +429,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats)
         out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
             << count(renderer->renderScene().prototypeCount(), "shape", "shapes") << "\n"
-            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms\n";
+            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms,mean_spp\n";
 
     for (std::size_t i = 0; i < todo.size(); ++i) {
         const int frame = todo[i];
@@ -437,12 +470,13 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         total.update.commitSeconds += stats.update.commitSeconds;
         total.renderSeconds += stats.renderSeconds;
         total.rays += stats.rays;
+        total.samples += stats.samples;
         progress.frameDone(i, record);
         if (options.stats)
             out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
                 << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
                 << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
-                << ',' << record.writeSeconds * 1e3 << '\n';
+                << ',' << record.writeSeconds * 1e3 << ',' << meanSpp(stats.samples, settings) << '\n';
         // A signal that came while the frame was written: the frame is whole and in place, stop now
         if (const int signal = stopSignal()) return finish(stoppedBySignal(signal, "after frame " + std::to_string(frame), rendered, err));
         if (const int signal = finishSignal(); signal && i + 1 < todo.size()) {
@@ -454,7 +488,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats && rendered > 0)
         out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
             << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
-            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << '\n';
+            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << ','
+            << meanSpp(total.samples, settings) / double(rendered) << '\n';
     if (dropped > 0 && !options.quiet)
         err << "keyray: warning: " << count(std::size_t(dropped), "NaN or infinite sample was", "NaN or infinite samples were") << " dropped\n";
     progress.summary(summary);

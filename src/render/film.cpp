@@ -62,9 +62,8 @@ OIIO::ImageBuf Film::exrImage(bool aovs) const {
             values[2] = std::min(mean.z, kHalfMax);
             values[3] = float(p.coverage) / n;
             if (aovs) {
-                const float c = p.coverage > 0 ? float(p.coverage) : 1;
-                values[4] = p.coverage > 0 ? p.depth / c : kMissDepth;
-                const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
+                values[4] = p.coverage > 0 ? p.meanDepth() : kMissDepth;
+                const glm::vec3 normal = p.meanNormal(), albedo = p.meanAlbedo();
                 for (int i = 0; i < 3; ++i) {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];

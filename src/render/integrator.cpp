@@ -17,6 +17,20 @@ constexpr int kRouletteDepth = 3;
 
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+static_assert(LightSet::kSampleAllLimit <= std::size_t(dims::kMaxLightsPerBounce), "a bounce's sample dimensions hold every light sampled");
+
+/// render.filter_glossy: a material with a roughness gets at least \p minimum (after a non-specular bounce).
+template <typename S>
+auto roughen(S& state, double minimum, int) -> decltype(void(state.roughness)) { state.roughness = std::max(state.roughness, minimum); }
+template <typename S>
+void roughen(S&, double, long) {}
+
+/// render.clamp_indirect: \p l scaled so that its largest channel is at most \p limit.
+glm::vec3 clampLargest(const glm::vec3& l, float limit) {
+    const float largest = std::max({l.x, l.y, l.z});
+    return largest > limit ? l * (limit / largest) : l;
+}
+
 /// A ray origin just off the surface, on the side of direction w, scaled to the coordinates' magnitude.
 glm::vec3 offset(const glm::vec3& p, const glm::vec3& n, const glm::vec3& w) {
     const float scale = 1e-4f * (1 + std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}));
@@ -25,10 +39,14 @@ glm::vec3 offset(const glm::vec3& p, const glm::vec3& n, const glm::vec3& w) {
 
 }  // namespace
 
-glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
+glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Sampler& sampler, RayCounts& counts, FirstHit* first,
                                const PrimaryHit* primary) const {
     const glm::vec3 nan(std::numeric_limits<float>::quiet_NaN());
     glm::vec3 result(0), throughput(1);
+    // Light of paths with more than one bounce goes apart only to be clamped (render.clamp_indirect)
+    glm::vec3 clamped(0);
+    glm::vec3& indirect = controls_.clampIndirect > 0 ? clamped : result;
+    bool diffused = false;  // a non-specular bounce came before (render.filter_glossy)
     bool specularBounce = true;  // the camera ray counts as specular: emitters seen directly get full weight
     float bsdfPdf = 0;
     glm::vec3 previousPoint(0), previousNormal(0);
@@ -50,7 +68,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
             const glm::vec3 env = depth == 0      ? lights_.background(direction)
                                   : specularBounce ? lights_.environment(direction)
                                                    : lights_.environmentWeighted(direction, bsdfPdf, previousNormal, weight);
-            result += throughput * env * weight;
+            (depth >= 2 ? indirect : result) += throughput * env * weight;
             break;
         }
         // Emitters: add what they send back, weighted against light sampling. Area lights and emissive
@@ -59,7 +77,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         if (lights_.isEmitter(hit.instance)) {
             const glm::vec3 le = lights_.emitted(hit, direction);
             const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfHit(previousPoint, hit));
-            result += throughput * le * weight;
+            (depth >= 2 ? indirect : result) += throughput * le * weight;
             if (first && depth == 0) *first = {true, hit.distance, hit.shadingNormal, glm::vec3(le)};
             if (instance.areaLight >= 0 || Bsdf(frame_.objects[std::size_t(instance.object)].material).flags() == BsdfFlags::None) break;
         }
@@ -71,6 +89,8 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
             footprint_->at(hit.position, hit.geometricNormal, dpdx, dpdy);
             textures_->apply(instance.object, hit, uvDerivatives(hit.dpdu, hit.dpdv, dpdx, dpdy), material);
         }
+        if (diffused && controls_.filterGlossy > 0)
+            std::visit([&](auto& state) { roughen(state, double(controls_.filterGlossy), 0); }, material);
         const Bsdf bsdf(material);
         const glm::vec3 wo = -direction;
         glm::vec3 ng = hit.geometricNormal, ns = hit.shadingNormal;
@@ -86,11 +106,13 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         // Next-event estimation: every light when there are few, else one chosen at random
         if (!bsdf.isSpecular() && !lights_.empty()) {
             const bool all = lights_.sampleAll();
-            const std::size_t begin = all ? 0 : lights_.pick(rng.uniform());
+            sampler.seek(dims::bounce(depth, dims::kLightPick));
+            const std::size_t begin = all ? 0 : lights_.pick(sampler.get1D());
             const std::size_t end = all ? lights_.size() : begin + 1;
             for (std::size_t index = begin; index < end; ++index) {
                 LightSample ls;
-                const glm::vec2 uLight = rng.uniform2();
+                sampler.seek(dims::bounce(depth, dims::kLight + 2 * int(index - begin)));
+                const glm::vec2 uLight = sampler.get2D();
                 if (!lights_.sample(index, hit.position, ns, uLight, ls) || (!bsdf.isTransmissive() && glm::dot(ls.wi, ng) <= 0) || !(ls.pdf > 0)) continue;
                 const glm::vec3 wiLocal = frame.toLocal(ls.wi);
                 const glm::vec3 f = bsdf.eval(woLocal, wiLocal);
@@ -103,15 +125,16 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
                 if (visible) {
                     KEYRAY_DCHECK_MSG(std::fabs(glm::length(ls.wi) - 1) < 1e-3f, "light sample direction not normalised");
                     const float weight = ls.delta ? 1 : powerHeuristic(ls.pdf, bsdf.pdf(woLocal, wiLocal));
-                    result += throughput * f * ls.radiance * (weight / ls.pdf);
+                    (depth >= 1 ? indirect : result) += throughput * f * ls.radiance * (weight / ls.pdf);
                 }
             }
         }
 
         // Continue the path
         BsdfSample bs;
-        const glm::vec2 uBsdf = rng.uniform2();
-        const float uLobe = rng.uniform();
+        sampler.seek(dims::bounce(depth, dims::kBsdf));
+        const glm::vec2 uBsdf = sampler.get2D();
+        const float uLobe = sampler.get1D();
         if (!bsdf.sample(woLocal, uBsdf, uLobe, bs)) break;
         KEYRAY_DCHECK_MSG(bs.specular || bs.pdf > 0, "a non-specular BSDF sample with no density");
         KEYRAY_DCHECK_MSG(finite(bs.weight), "a BSDF sample weight that is not finite");
@@ -122,6 +145,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
         throughput *= bs.weight;
         KEYRAY_DCHECK_MSG(finite(throughput), "path throughput is not finite");
         specularBounce = bs.specular;
+        diffused = diffused || !bs.specular;
         bsdfPdf = bs.pdf;
         previousPoint = hit.position;
         previousNormal = ns;
@@ -130,11 +154,12 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, 
 
         if (depth + 1 >= kRouletteDepth) {
             const float survive = std::min(0.95f, std::max({throughput.x, throughput.y, throughput.z}));
-            if (rng.uniform() >= survive) break;
+            sampler.seek(dims::bounce(depth, dims::kRoulette));
+            if (sampler.get1D() >= survive) break;
             throughput /= survive;
         }
     }
-    return result;
+    return controls_.clampIndirect > 0 ? result + clampLargest(clamped, controls_.clampIndirect) : result;
 }
 
 }  // namespace keyray::render

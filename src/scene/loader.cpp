@@ -102,6 +102,18 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));
         if (!(r.textureCacheMb >= 1)) L.fail(*n, map.path("texture_cache_mb"), "expected a cache size of at least 1 MiB, got " + n->text);
     }
+    if (const Node* n = map.get("sampler"))
+        r.sampler = choice<SamplerKind>(L, *n, map.path("sampler"), "sampler", {{"zsobol", SamplerKind::ZSobol}, {"independent", SamplerKind::Independent}});
+    if (const Node* n = map.get("noise_threshold")) {
+        r.noiseThreshold = number(L, *n, map.path("noise_threshold"));
+        if (!(r.noiseThreshold >= 0 && r.noiseThreshold < 1)) L.fail(*n, map.path("noise_threshold"), "expected a threshold in [0, 1) (0: off), got " + n->text);
+    }
+    if (const Node* n = map.get("min_spp")) r.minSpp = int(integerIn(L, *n, map.path("min_spp"), 0, kMaxSpp));
+    for (const auto& [key, value] : {std::pair<const char*, double*>{"clamp_indirect", &r.clampIndirect}, {"filter_glossy", &r.filterGlossy}})
+        if (const Node* n = map.get(key)) {
+            *value = number(L, *n, map.path(key));
+            if (!(*value >= 0)) L.fail(*n, map.path(key), std::string("expected a number of at least 0 (0: off), got ") + n->text);
+        }
     map.finish();
 }
 

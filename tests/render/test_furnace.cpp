@@ -276,7 +276,8 @@ TEST(PathTracer, NonFiniteRaysNeverReachEmbree) {
     renderScene.update(frame);
     const LightSet lights(frame, renderScene);
     const PathTracer tracer(renderScene, lights, frame, 4);
-    Rng rng(0, 0, 0, 0);
+    Sampler rng(scene::SamplerKind::ZSobol, 4, 8, 8, 0, 0);
+    rng.startPixelSample(0, 0, 0);
     RayCounts counts;
     const float nan = std::nanf("");
     EXPECT_TRUE(std::isnan(tracer.radiance({nan, 0, 0}, {0, 0, 1}, rng, counts, nullptr).x));

@@ -101,6 +101,15 @@ TEST(Numeric, MillionsOfSamplesStillAverageRight) {
     EXPECT_EQ(pixel.samples, 20'000'000u);
     EXPECT_NEAR(pixel.meanRadiance().x, 0.3f, 1e-5);
     EXPECT_NEAR(pixel.meanRadiance().y, 1.0f, 1e-5);
+    // The AOVs too (they stopped adding at 2^24 as float sums; their flushed sums are floats, good to
+    // about 3e-5 here), and the adaptive half buffer
+    render::Pixel aov;
+    for (int i = 0; i < 20'000'000; ++i) aov.addSample(glm::vec3(i & 1 ? 0.2f : 0.4f), true, 3.7f, glm::vec3(0, 0.6f, 0.8f), glm::vec3(0.3f));
+    EXPECT_NEAR(aov.meanDepth(), 3.7f, 1e-4);
+    EXPECT_NEAR(aov.meanNormal().y, 0.6f, 1e-4);
+    EXPECT_NEAR(aov.meanAlbedo().x, 0.3f, 1e-4);
+    EXPECT_NEAR(aov.radianceOddSum().x / 1e7, 0.2, 1e-5);
+    EXPECT_EQ(aov.coverage, 20'000'000u);
     // Below the flush the mean is the plain float one, bit for bit (the golden frames stay identical)
     render::Pixel few;
     glm::vec3 sum(0);

@@ -14,28 +14,60 @@
 namespace keyray::render {
 
 struct Pixel {
-    glm::vec3 radiance{0};     ///< sum of the samples since the last flush into radianceFlushed
+    // Float sums since the last flush; every kFlush samples they move into the double sums below, so
+    // that millions of samples still add up (a float sum of 20 M samples of 0.3 came out 0.37)
+    glm::vec3 radiance{0};       ///< sum of the samples
+    glm::vec3 radianceOdd{0};    ///< sum of the odd-numbered samples (1st, 3rd, ... are even): adaptive sampling's half buffer
     std::uint32_t samples = 0;   ///< finite samples taken (a float counter stopped at 2^24)
     std::uint32_t coverage = 0;  ///< samples whose camera ray hit a surface
-    float depth = 0;     ///< sum of camera-space depth over covering samples
-    glm::vec3 normal{0}, albedo{0};
-    /// Every kFlush samples the float sum moves here, so that millions of samples still add up (a float
-    /// sum of 20 M samples of 0.3 came out 0.37)
-    glm::dvec3 radianceFlushed{0};
+    float depth = 0;             ///< sum of camera-space depth over covering samples
+    glm::vec3 normal{0}, albedo{0};  ///< sums over covering samples
+    glm::dvec3 radianceFlushed{0}, radianceOddFlushed{0};
+    // The AOVs' flushed sums are floats (a float sum of at most 2^18 block sums, 1e9 samples, is good to
+    // about 1e-2 relative, to 1e-5 at a million samples): a frame's film stays 144 bytes a pixel
+    glm::vec3 normalFlushed{0}, albedoFlushed{0};
+    float depthFlushed = 0;
     static constexpr std::uint32_t kFlush = 4096;
 
-    void addRadiance(const glm::vec3& l) {
+    /// One sample's radiance; with \p covered, also its first hit's depth, normal and albedo.
+    void addSample(const glm::vec3& l, bool covered = false, float hitDepth = 0, const glm::vec3& hitNormal = glm::vec3(0),
+                   const glm::vec3& hitAlbedo = glm::vec3(0)) {
         radiance += l;
-        if (++samples % kFlush == 0) {
-            radianceFlushed += glm::dvec3(radiance);
-            radiance = glm::vec3(0);
+        if (samples & 1u) radianceOdd += l;
+        if (covered) {
+            ++coverage;
+            depth += hitDepth;
+            normal += hitNormal;
+            albedo += hitAlbedo;
         }
+        if (++samples % kFlush == 0) flush();
     }
+    void addRadiance(const glm::vec3& l) { addSample(l); }
     /// The mean radiance: below kFlush samples exactly the float mean it always was
-    glm::vec3 meanRadiance() const {
-        if (samples == 0) return glm::vec3(0);
-        if (samples < kFlush) return radiance / float(samples);
-        return glm::vec3((radianceFlushed + glm::dvec3(radiance)) / double(samples));
+    glm::vec3 meanRadiance() const { return samples == 0 ? glm::vec3(0) : mean(radiance, radianceFlushed, samples); }
+    /// Sums of all samples and of the odd-numbered ones, exact past kFlush (adaptive sampling's error).
+    glm::dvec3 radianceSum() const { return radianceFlushed + glm::dvec3(radiance); }
+    glm::dvec3 radianceOddSum() const { return radianceOddFlushed + glm::dvec3(radianceOdd); }
+    /// Means over the covering samples (0 without any).
+    float meanDepth() const { return coverage == 0 ? 0.0f : samples < kFlush ? depth / float(coverage) : float((double(depthFlushed) + double(depth)) / double(coverage)); }
+    glm::vec3 meanNormal() const { return coverage == 0 ? glm::vec3(0) : mean(normal, normalFlushed, coverage); }
+    glm::vec3 meanAlbedo() const { return coverage == 0 ? glm::vec3(0) : mean(albedo, albedoFlushed, coverage); }
+
+private:
+    void flush() {
+        radianceFlushed += glm::dvec3(radiance);
+        radianceOddFlushed += glm::dvec3(radianceOdd);
+        normalFlushed += normal;
+        albedoFlushed += albedo;
+        depthFlushed += depth;
+        radiance = radianceOdd = normal = albedo = glm::vec3(0);
+        depth = 0;
+    }
+    /// Below kFlush samples (nothing flushed yet) the plain float mean, bit for bit as before
+    template <typename Flushed>
+    glm::vec3 mean(const glm::vec3& sum, const Flushed& flushed, std::uint32_t n) const {
+        if (samples < kFlush) return sum / float(n);
+        return glm::vec3((glm::dvec3(flushed) + glm::dvec3(sum)) / double(n));
     }
 };
 
@@ -46,7 +78,7 @@ public:
     /// from it to write a PNG or EXR.
     static std::size_t bytesNeeded(int width, int height, bool aovs) {
         const std::size_t images = (aovs ? 11 : 4) * sizeof(float) + 2 * 3 * sizeof(float);
-        return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images);
+        return std::size_t(width) * std::size_t(height) * (sizeof(Pixel) + images + 1);  // + 1: the renderer's active-pixel mask
     }
     int width() const { return width_; }
     int height() const { return height_; }

@@ -5,6 +5,7 @@
 
 #include <keyray/render/lights.hpp>
 #include <keyray/render/render_scene.hpp>
+#include <keyray/render/sampler.hpp>
 #include <keyray/render/sampling.hpp>
 #include <keyray/render/texturing.hpp>
 
@@ -38,6 +39,12 @@ struct PrimaryHit {
     SurfaceHit hit;
 };
 
+/// The biased firefly controls, 0 = off (render.clamp_indirect, render.filter_glossy).
+struct PathControls {
+    float clampIndirect = 0;  ///< the largest channel of a sample's light after the first bounce, at most this
+    float filterGlossy = 0;   ///< after a non-specular bounce, lobes are at least this rough
+};
+
 class PathTracer {
 public:
     PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces)
@@ -50,8 +57,10 @@ public:
     /// Radiance arriving at origin from direction (unit). Rays of non-finite origin or direction are
     /// never traced: the result is then NaN, for the caller to drop. With \p primary, the first hit
     /// (of a camera ray) is taken from it instead of being traced.
-    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
+    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Sampler& sampler, RayCounts& counts, FirstHit* first,
                        const PrimaryHit* primary = nullptr) const;
+
+    void setControls(const PathControls& controls) { controls_ = controls; }
 
 private:
     const RenderScene& scene_;
@@ -60,6 +69,7 @@ private:
     int maxBounces_;
     const SceneTextures* textures_ = nullptr;
     const CameraFootprint* footprint_ = nullptr;
+    PathControls controls_;
 };
 
 }  // namespace keyray::render

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <functional>
+#include <optional>
 
 namespace keyray::render {
 
@@ -23,6 +24,11 @@ struct RenderSettingsOverride {
     /// golden tests pin it: different ISAs hit slightly different triangles at edges.
     std::string embreeIsa;
     bool noTextures = false;    ///< materials keep their factors (timing textured against untextured)
+    std::optional<scene::SamplerKind> sampler;  ///< unset: the scene's
+    double noiseThreshold = -1;  ///< < 0: the scene's (0 turns adaptive sampling off)
+    int minSpp = -1;             ///< < 0: the scene's
+    double clampIndirect = -1;   ///< < 0: the scene's (0: off)
+    double filterGlossy = -1;    ///< < 0: the scene's (0: off)
 };
 
 struct FrameStats {
@@ -31,6 +37,7 @@ struct FrameStats {
     double renderSeconds = 0;
     RayCounts rays;
     std::uint64_t droppedSamples = 0;  ///< NaN or infinite samples, left out of their pixel
+    std::uint64_t samples = 0;         ///< samples taken, dropped ones included (adaptive sampling takes fewer than spp a pixel)
     bool stopped = false;              ///< the stop check said so: the film is incomplete, not to be written
 };
 
@@ -61,6 +68,10 @@ private:
     RenderSettingsOverride settings_;
     int width_, height_, spp_;
     std::uint64_t seed_;
+    scene::SamplerKind sampler_;
+    double noiseThreshold_;
+    int minSpp_;
+    PathControls controls_;
     EmbreeDevice device_;  // after settings_: built from its ISA
     std::unique_ptr<RenderScene> renderScene_;
     std::shared_ptr<const EnvironmentMap> environmentMap_;

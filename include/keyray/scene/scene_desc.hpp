@@ -27,6 +27,8 @@ using anim::ScalarChannel;
 using anim::Vec3Channel;
 
 enum class PixelFilter { Box, Gaussian };
+/// `render.sampler`: where a pixel sample's numbers come from (render/sampler.hpp).
+enum class SamplerKind { ZSobol, Independent };
 
 /// The `render:` section.
 struct RenderSettings {
@@ -49,6 +51,16 @@ struct RenderSettings {
     bool textures = true;
     /// The texture cache's limit in MiB: tiles beyond it are dropped and read again when needed.
     double textureCacheMb = 256;
+    SamplerKind sampler = SamplerKind::ZSobol;
+    /// Adaptive sampling: a pixel stops once its estimated relative error is below this (Cycles'
+    /// meaning; 0: off, every pixel takes spp samples), after at least minSpp samples (0: automatic).
+    double noiseThreshold = 0;
+    int minSpp = 0;
+    /// Biased firefly controls, 0 = off: the largest channel of a sample's indirect light (after the
+    /// first bounce) is clamped to clampIndirect; glossy lobes after a diffuse or rough bounce are
+    /// roughened to at least filterGlossy (a roughness).
+    double clampIndirect = 0;
+    double filterGlossy = 0;
 
     /// Seconds from the first frame to \p frame (fractional frames allowed).
     double timeOfFrame(double frame) const { return (frame - firstFrame) / fps; }

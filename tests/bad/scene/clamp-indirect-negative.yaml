@@ -1,0 +1,2 @@
+keyray: 1
+render: {clamp_indirect: -10}

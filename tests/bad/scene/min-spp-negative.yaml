@@ -1,0 +1,2 @@
+keyray: 1
+render: {min_spp: -1}

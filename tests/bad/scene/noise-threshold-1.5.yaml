@@ -1,0 +1,2 @@
+keyray: 1
+render: {noise_threshold: 1.5}
