@@ -167,7 +167,7 @@ TEST(FarmRender, CheckTellsMissingStaleAndUpToDateAndRendersNothing) {
                                  "to render: frames 3-4; up to date: 2 of 4\n";
     EXPECT_EQ(check.out.substr(0, expected.size()), expected);
     EXPECT_TRUE(std::regex_search(check.out, std::regex("\nmemory: geometry 0\\.9 KiB \\(14 triangles in 2 shapes; building it with Embree "
-                                                        "\\(device and BVHs\\) added [0-9.]+ [KM]iB to the process\\), film 261\\.0 KiB \\(64x36\\), total about [0-9.]+ [KM]iB\n$")))
+                                                        "\\(device and BVHs\\) added [0-9.]+ [KM]iB to the process\\), film 423\\.0 KiB \\(64x36\\), total about [0-9.]+ [KM]iB\n$")))
         << check.out;
     EXPECT_EQ(testing::names(dir.path()), (std::vector<std::string>{"f_1.png", "f_2.png", "f_3.png", "s.yaml"}));
     const auto done = runCli({"render", scene, "-o", pattern, "--frames", "1..2", "--check"});
