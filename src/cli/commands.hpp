@@ -48,6 +48,10 @@ struct RenderOptions {
     std::string view, look;
     double exposure = std::nan("");
     std::string shutter;  ///< --shutter (empty: the scene's render.shutter)
+    /// Sampling overrides of the scene's render settings ("" or < 0: the scene's)
+    std::string sampler;
+    double noiseThreshold = -1, clampIndirect = -1, filterGlossy = -1;
+    int minSpp = -1;
 };
 
 /// An image size given as WIDTHxHEIGHT on the command line.

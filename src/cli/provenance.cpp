@@ -112,6 +112,7 @@ Provenance makeProvenance(const ProvenanceInputs& in, const std::string& sceneHa
     if (in.display != "standard") provenance.insert(provenance.end() - 1, {"view", in.display});
     if (in.denoise) provenance.insert(provenance.end() - 1, {"denoise", "nlm"});
     if (!in.shutter.empty()) provenance.insert(provenance.end() - 1, {"shutter", in.shutter});  // only when given, likewise
+    if (!in.sampling.empty()) provenance.insert(provenance.end() - 1, {"sampling", in.sampling});
     return provenance;
 }
 

@@ -226,6 +226,23 @@ void checkTaskTime(int width, int height, int spp, std::size_t frames, double ma
             << " of CPU time at 10 million samples a second per core, more than the " << duration(maxTimeHours * 3600)
             << " allowed (--max-time HOURS allows more)";
     throw Error(ErrorKind::Data, message.str());
+/// The mean samples per pixel of \p samples over a frame (adaptive sampling takes fewer than spp).
+double meanSpp(std::uint64_t samples, const render::RenderSettingsOverride& settings) {
+    return double(samples) / (double(settings.width) * double(settings.height));
+}
+
+/// The sampling options given on the command line, for the provenance ("" when none).
+std::string samplingOverrides(const RenderOptions& o) {
+    std::string text;
+    const auto add = [&](const char* name, double value) {
+        if (value >= 0) text += std::string(text.empty() ? "" : ",") + name + "=" + formatNumber(value);
+    };
+    if (!o.sampler.empty()) text += "sampler=" + o.sampler;
+    add("noise_threshold", o.noiseThreshold);
+    add("min_spp", o.minSpp);
+    add("clamp_indirect", o.clampIndirect);
+    add("filter_glossy", o.filterGlossy);
+    return text;
 }
 
 }  // namespace
@@ -265,6 +282,14 @@ Command addRender(CLI::App& app) {
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
     c->add_option("--shutter", o->shutter, "Motion blur: shutter length in frames, centred (0.5), placed (0.5:start, 0.5:end) or OPEN,CLOSE (-0.25,0.25); 0: off (default: the scene's render.shutter)");
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
+    c->add_option("--sampler", o->sampler, "zsobol or independent (default: the scene's render.sampler)")->check(CLI::IsMember({"zsobol", "independent"}));
+    c->add_option("--noise-threshold", o->noiseThreshold, "Adaptive sampling: a pixel stops below this estimated error; 0 turns it off (default: the scene's)")
+        ->check(CLI::Range(0.0, 0.999999));
+    c->add_option("--min-spp", o->minSpp, "Adaptive sampling: samples every pixel takes first (default: the scene's; 0: automatic)")->check(CLI::Range(0, 1 << 20));
+    c->add_option("--clamp-indirect", o->clampIndirect, "Clamp each sample's indirect light to this (biased; 0: off; default: the scene's)")
+        ->check(CLI::NonNegativeNumber);
+    c->add_option("--filter-glossy", o->filterGlossy, "Roughen glossy lobes after a non-specular bounce to at least this roughness (biased; 0: off)")
+        ->check(CLI::NonNegativeNumber);
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(CLI::PositiveNumber);
     c->add_option("--max-time", o->maxTimeHours,
@@ -314,6 +339,11 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.noTextures = options.noTextures;
     settings.embreeIsa = options.embreeIsa;
     if (!options.shutter.empty()) settings.shutter = scene::parseShutter(options.shutter);
+    if (!options.sampler.empty()) settings.sampler = options.sampler == "independent" ? scene::SamplerKind::Independent : scene::SamplerKind::ZSobol;
+    settings.noiseThreshold = options.noiseThreshold;
+    settings.minSpp = options.minSpp;
+    settings.clampIndirect = options.clampIndirect;
+    settings.filterGlossy = options.filterGlossy;
     if (!options.resolution.empty()) {
         const Resolution size = parseResolution(options.resolution);
         settings.width = size.width;
@@ -405,6 +435,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     inputs.aovs = options.aovs;
     inputs.fixedNoise = options.fixedNoise;
     inputs.noTextures = options.noTextures;
+    inputs.sampling = samplingOverrides(options);
     inputs.embreeIsa = options.embreeIsa;
     if (ext == ".png" && (view.view != ViewTransform::Standard || view.look != Look::None || view.exposure != 0))
         inputs.display = viewTransformName(view.view) + ", look " + lookName(view.look) + ", exposure " + formatNumber(view.exposure);
@@ -495,7 +526,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats)
         out << "build " << std::fixed << std::setprecision(3) << buildSeconds * 1e3 << " ms for "
             << count(renderer->renderScene().prototypeCount(), "shape", "shapes") << "\n"
-            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms,embree_mib,moving,motion_steps\n";
+            << "frame,update_ms,commit_ms,render_s,camera_rays,bounce_rays,shadow_rays,mrays_per_s,write_ms,embree_mib,moving,motion_steps,mean_spp\n";
 
     for (std::size_t i = 0; i < todo.size(); ++i) {
         const int frame = todo[i];
@@ -544,13 +575,14 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         total.update.commitSeconds += stats.update.commitSeconds;
         total.renderSeconds += stats.renderSeconds;
         total.rays += stats.rays;
+        total.samples += stats.samples;
         progress.frameDone(i, record);
         if (options.stats)
             out << frame << ',' << std::setprecision(3) << (stats.evaluateSeconds + stats.update.updateSeconds) * 1e3 << ','
                 << stats.update.commitSeconds * 1e3 << ',' << stats.renderSeconds << ',' << stats.rays.camera << ','
                 << stats.rays.bounce << ',' << stats.rays.shadow << ',' << double(stats.rays.total()) / stats.renderSeconds / 1e6
                 << ',' << record.writeSeconds * 1e3 << ',' << double(stats.embreeBytes) / (1024.0 * 1024.0) << ','
-                << stats.movingInstances << ',' << stats.motionSteps << '\n';
+                << stats.movingInstances << ',' << stats.motionSteps << ',' << meanSpp(stats.samples, settings) << '\n';
         // A signal that came while the frame was written: the frame is whole and in place, stop now
         if (const int signal = stopSignal()) return finish(stoppedBySignal(signal, "after frame " + std::to_string(frame), rendered, err));
         if (const int signal = finishSignal(); signal && i + 1 < todo.size()) {
@@ -562,7 +594,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats && rendered > 0)
         out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
             << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
-            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << '\n';
+            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << ",,,"  // embree_mib, moving, motion_steps: per frame only
+            << meanSpp(total.samples, settings) / double(rendered) << '\n';
     if (dropped > 0 && !options.quiet)
         err << "keyray: warning: " << count(std::size_t(dropped), "NaN or infinite sample was", "NaN or infinite samples were") << " dropped\n";
     progress.summary(summary);

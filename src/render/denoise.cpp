@@ -19,12 +19,11 @@ DenoiseFrame denoiseFrame(const Film& film) {
         for (int x = 0; x < frame.width; ++x) {
             const std::size_t i = std::size_t(y) * std::size_t(frame.width) + std::size_t(x);
             const Pixel& p = film.at(x, y);
-            const float c = p.coverage > 0 ? float(p.coverage) : 1;
             frame.color[i] = p.meanRadiance();
             frame.variance[i] = film.meanVariance(x, y);
-            frame.albedo[i] = p.albedo / c;
-            frame.normal[i] = p.normal / c;
-            frame.depth[i] = p.coverage > 0 ? p.depth / c : Film::kMissDepth;
+            frame.albedo[i] = p.meanAlbedo();
+            frame.normal[i] = p.meanNormal();
+            frame.depth[i] = p.coverage > 0 ? p.meanDepth() : Film::kMissDepth;
         }
     return frame;
 }

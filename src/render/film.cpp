@@ -36,7 +36,7 @@ glm::vec3 Film::meanVariance(int x, int y) const {
     if (p.samples < 2) return glm::vec3(0);
     const float n = float(p.samples);
     const glm::vec3 mean = p.meanRadiance();
-    return glm::max(glm::vec3(0), (p.radianceSquared / n - mean * mean) / (n - 1));
+    return glm::max(glm::vec3(0), (p.meanSquaredRadiance() - mean * mean) / (n - 1));
 }
 
 std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs, bool denoised) {
@@ -74,16 +74,15 @@ OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised)
             values[2] = std::min(mean.z, kHalfMax);
             values[3] = float(p.coverage) / n;
             if (aovs) {
-                const float c = p.coverage > 0 ? float(p.coverage) : 1;
-                values[4] = p.coverage > 0 ? p.depth / c : kMissDepth;
-                const glm::vec3 normal = p.normal / c, albedo = p.albedo / c;
+                values[4] = p.coverage > 0 ? p.meanDepth() : kMissDepth;
+                const glm::vec3 normal = p.meanNormal(), albedo = p.meanAlbedo();
                 const glm::vec3 variance = meanVariance(x, y);
                 for (int i = 0; i < 3; ++i) {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];
                     values[std::size_t(11 + i)] = std::min(variance[i], kHalfMax);
                 }
-                const glm::vec2 motion = motionAt(x, y) ? *motionAt(x, y) / c : glm::vec2(0);
+                const glm::vec2 motion = motionAt(x, y) && p.coverage > 0 ? *motionAt(x, y) / float(p.coverage) : glm::vec2(0);
                 values[14] = std::clamp(motion.x, -kHalfMax, kHalfMax);
                 values[15] = std::clamp(motion.y, -kHalfMax, kHalfMax);
             }

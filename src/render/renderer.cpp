@@ -2,7 +2,9 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/render/adaptive.hpp>
 #include <keyray/render/camera.hpp>
+#include <keyray/render/sampler.hpp>
 #include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/snapshot.hpp>
 
@@ -35,67 +37,6 @@ glm::vec2 filterOffset(scene::PixelFilter filter, glm::vec2 u) {
     const float r = sigma * std::sqrt(-2 * std::log(1 - u.x * tail));
     const float phi = 2 * kPi * u.y;
     return {r * std::cos(phi), r * std::sin(phi)};
-}
-
-/// Kensler's hashed permutation ("Correlated Multi-Jittered Sampling", 2013): element \p i of the
-/// permutation of [0, n) that \p seed picks, in O(1) for any n.
-std::uint32_t permute(std::uint32_t i, std::uint32_t n, std::uint32_t seed) {
-    std::uint32_t w = n - 1;
-    w |= w >> 1;
-    w |= w >> 2;
-    w |= w >> 4;
-    w |= w >> 8;
-    w |= w >> 16;
-    do {
-        i ^= seed;
-        i *= 0xe170893du;
-        i ^= seed >> 16;
-        i ^= (i & w) >> 4;
-        i ^= seed >> 8;
-        i *= 0x0929eb3fu;
-        i ^= seed >> 23;
-        i ^= (i & w) >> 1;
-        i *= 1 | seed >> 27;
-        i *= 0x6935fa69u;
-        i ^= (i & w) >> 11;
-        i *= 0x74dcb303u;
-        i ^= (i & w) >> 2;
-        i *= 0x9e501cc3u;
-        i ^= (i & w) >> 2;
-        i *= 0xc860a3dfu;
-        i &= w;
-        i ^= i >> 5;
-    } while (i >= n);
-    return (i + seed) % n;
-}
-
-/// What the camera takes from a pixel sample: the film offset in pixels, a lens position in [0, 1)^2 and
-/// the time in the shutter, [0, 1].
-struct CameraSample {
-    glm::vec2 film{0};
-    glm::vec2 lens{0};
-    float time = 0;
-};
-
-/// The camera's numbers for sample \p s of \p spp of a pixel. The film offset is the R2 point of the
-/// pixel's \p rotation, as always. Only where the shutter is open (\p needTime) or the camera has a lens
-/// (\p needLens) are time and lens drawn, from a stream of their own (not the path's), so that without
-/// either not one random number of the paths changes. Time is stratified over the pixel's samples
-/// (sample s gets a jittered stratum of a per-pixel permutation, so that it is uncorrelated with the
-/// film position), the lens position is the R2 point of another permuted index with its own rotation.
-CameraSample cameraSample(scene::PixelFilter filter, glm::vec2 rotation, std::uint32_t s, std::uint32_t spp, bool needTime,
-                          bool needLens, std::uint64_t seed, std::uint64_t frameKey, std::uint64_t pixel) {
-    CameraSample c;
-    c.film = filterOffset(filter, r2(s, rotation));
-    if (!needTime && !needLens) return c;
-    constexpr std::uint64_t kCameraStream = 0x63616d657261ull;  // "camera": apart from the paths' streams
-    Rng pixelRng(seed ^ kCameraStream, frameKey, pixel, 0xffffffffull);
-    const std::uint32_t timeSeed = pixelRng.next(), lensSeed = pixelRng.next();
-    const glm::vec2 lensRotation = pixelRng.uniform2();
-    Rng sampleRng(seed ^ kCameraStream, frameKey, pixel, s);
-    if (needTime) c.time = std::min(1.0f, (float(permute(s % spp, spp, timeSeed)) + sampleRng.uniform()) / float(spp));
-    if (needLens) c.lens = r2(permute(s % spp, spp, lensSeed), lensRotation);
-    return c;
 }
 
 /// The camera at \p n evenly spaced frames from \p open to \p close (one state when it does not move).
@@ -142,6 +83,11 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       height_(settings.height > 0 ? settings.height : scene.render.height),
       spp_(settings.spp > 0 ? settings.spp : scene.render.spp),
       seed_(settings.seed >= 0 ? std::uint64_t(settings.seed) : scene.render.seed),
+      sampler_(settings.sampler.value_or(scene.render.sampler)),
+      noiseThreshold_(settings.noiseThreshold >= 0 ? settings.noiseThreshold : scene.render.noiseThreshold),
+      minSpp_(std::min(spp_, settings.minSpp >= 0 ? settings.minSpp : scene.render.minSpp)),
+      controls_{float(settings.clampIndirect >= 0 ? settings.clampIndirect : scene.render.clampIndirect),
+                float(settings.filterGlossy >= 0 ? settings.filterGlossy : scene.render.filterGlossy)},
       device_(settings.embreeIsa.empty() ? "" : "isa=" + settings.embreeIsa),
       renderScene_(std::make_unique<RenderScene>(scene, device_)),
       environmentMap_(loadEnvironmentMap(scene)),
@@ -181,6 +127,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     const PinholeCamera camera(frame.camera, width_, height_);
     const CameraFootprint footprint(camera.origin(), 2 * std::tan(glm::radians(float(frame.camera.fovDegrees)) / 2) / float(height_), spp_);
     PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
+    tracer.setControls(controls_);
     if (blur) tracer.setShutter(scene_, openSeconds, closeSeconds);
     const bool needLens = camera.hasLens() || cameraMotion.at(0).lensRadius > 0 || cameraMotion.at(1).lensRadius > 0;
     // Lights (and the environment, and what emissive objects emit) at the ray's time: with the shutter
@@ -197,6 +144,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
             sliceLights.push_back(std::make_unique<LightSet>(sliceFrames.back(), *renderScene_, environmentMap_.get(), textures_.get()));
             sliceTracers.push_back(std::make_unique<PathTracer>(*renderScene_, *sliceLights.back(), sliceFrames.back(), scene_.render.maxBounces, *textures_, footprint));
             sliceTracers.back()->setShutter(scene_, openSeconds, closeSeconds);
+            sliceTracers.back()->setControls(controls_);
         }
     }
     auto tracerAt = [&](float time) -> const PathTracer& {
@@ -214,76 +162,86 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     std::vector<std::uint64_t> tileDropped(tileCount, 0);
     std::atomic<std::size_t> done{0};
     std::atomic<bool> stopped{false};
+    const Sampler pixelSampler(sampler_, spp_, width_, height_, seed_, frameKey);
 
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount), [&](const tbb::blocked_range<std::size_t>& range) {
-        // Denormals cost time and change nothing visible; every thread flushes them alike
-        _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-        _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-        for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
-            // Between tiles: a stop request (SIGINT, SIGTERM) leaves the remaining tiles out
-            if (stopped || (stop && stop())) {
-                stopped = true;
-                return;
-            }
-            const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
-            const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
-            // Counted locally: neighbouring tiles' counters share cache lines across threads
-            RayCounts rays;
-            std::uint64_t dropped = 0;
-            // Camera rays in packets of 4 x 2 pixels, one sample each; the paths go on one by one
-            for (int by = y0; by < y1; by += 2)
-                for (int bx = x0; bx < x1; bx += 4) {
-                    std::uint64_t pixelIndex[8];
-                    glm::vec2 rotation[8];
-                    int valid[8];
-                    for (int k = 0; k < 8; ++k) {
-                        const int x = bx + (k & 3), y = by + (k >> 2);
-                        valid[k] = x < x1 && y < y1;
-                        pixelIndex[k] = std::uint64_t(y) * std::uint64_t(width_) + std::uint64_t(x);
-                        if (valid[k]) rotation[k] = Rng(seed_, frameKey, pixelIndex[k], 0xffffffffull).uniform2();
-                    }
-                    for (int s = 0; s < spp_; ++s) {
-                        glm::vec3 origins[8], directions[8];
-                        int traced[8];
-                        float times[8];
+    // Adaptive sampling renders in passes up to fixed sample counts, deciding between passes which
+    // pixels go on; without it one pass takes every pixel to spp
+    const std::vector<int> passEnds = adaptiveCheckpoints(spp_, noiseThreshold_, minSpp_);
+    std::vector<std::uint8_t> active(std::size_t(width_) * std::size_t(height_), 1);
+    const std::size_t progressTotal = tileCount * passEnds.size();
+    int passBegin = 0;
+    for (const int passEnd : passEnds) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tileCount), [&](const tbb::blocked_range<std::size_t>& range) {
+            // Denormals cost time and change nothing visible; every thread flushes them alike
+            _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+            _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+            for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
+                // Between tiles: a stop request (SIGINT, SIGTERM) leaves the remaining tiles out
+                if (stopped || (stop && stop())) {
+                    stopped = true;
+                    return;
+                }
+                const int x0 = int(tile % std::size_t(tilesX)) * kTileSize, y0 = int(tile / std::size_t(tilesX)) * kTileSize;
+                const int x1 = std::min(x0 + kTileSize, width_), y1 = std::min(y0 + kTileSize, height_);
+                // Counted locally: neighbouring tiles' counters share cache lines across threads
+                RayCounts rays;
+                std::uint64_t dropped = 0;
+                // Camera rays in packets of 4 x 2 pixels, one sample each; the paths go on one by one
+                for (int by = y0; by < y1; by += 2)
+                    for (int bx = x0; bx < x1; bx += 4) {
+                        int valid[8], any = 0;
                         for (int k = 0; k < 8; ++k) {
-                            origins[k] = camera.origin();
-                            traced[k] = 0;
-                            times[k] = 0;
-                            if (!valid[k]) continue;
-                            const CameraSample cs = cameraSample(filter, rotation[k], std::uint32_t(s), std::uint32_t(spp_), blur, needLens, seed_, frameKey, pixelIndex[k]);
-                            const float fx = float(bx + (k & 3)) + 0.5f + cs.film.x, fy = float(by + (k >> 2)) + 0.5f + cs.film.y;
-                            times[k] = cs.time;
-                            if (cameraMotion.moves())
-                                PinholeCamera(cameraMotion.at(cs.time), width_, height_).ray(fx, fy, cs.lens, origins[k], directions[k]);
-                            else
-                                camera.ray(fx, fy, cs.lens, origins[k], directions[k]);
-                            // never let NaN reach Embree: a non-finite lane is left to the tracer, which drops it
-                            traced[k] = std::isfinite(directions[k].x + directions[k].y + directions[k].z + origins[k].x + origins[k].y + origins[k].z);
+                            const int x = bx + (k & 3), y = by + (k >> 2);
+                            valid[k] = x < x1 && y < y1 && active[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
+                            any |= valid[k];
                         }
-                        PrimaryHit primary[8];
-                        SurfaceHit hits[8];
-                        bool found[8];
-                        renderScene_->intersect8(origins, directions, traced, hits, found, blur ? times : nullptr);
-                        for (int k = 0; k < 8; ++k) {
-                            if (!valid[k]) continue;
-                            primary[k].found = found[k];
-                            if (found[k]) primary[k].hit = hits[k];
-                            Rng rng(seed_, frameKey, pixelIndex[k], std::uint64_t(s));
-                            FirstHit first;
-                            const glm::vec3 l = tracerAt(times[k]).radiance(origins[k], directions[k], rng, rays, &first, traced[k] ? &primary[k] : nullptr, times[k]);
-                            if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
-                                ++dropped;
-                                continue;
+                        if (!any) continue;
+                        Sampler samplers[8] = {pixelSampler, pixelSampler, pixelSampler, pixelSampler,
+                                               pixelSampler, pixelSampler, pixelSampler, pixelSampler};
+                        for (int s = passBegin; s < passEnd; ++s) {
+                            glm::vec3 origins[8], directions[8];
+                            int traced[8];
+                            float times[8];
+                            for (int k = 0; k < 8; ++k) {
+                                origins[k] = camera.origin();
+                                traced[k] = 0;
+                                times[k] = 0;
+                                if (!valid[k]) continue;
+                                samplers[k].startPixelSample(bx + (k & 3), by + (k >> 2), s);
+                                // The time and lens numbers only where the shutter is open or the camera has a lens
+                                CameraSample cs;
+                                if (blur || needLens)
+                                    cs = samplers[k].getCameraSample();
+                                else
+                                    cs.film = samplers[k].getPixel2D();
+                                const glm::vec2 offset = filterOffset(filter, cs.film);
+                                const float fx = float(bx + (k & 3)) + 0.5f + offset.x, fy = float(by + (k >> 2)) + 0.5f + offset.y;
+                                times[k] = blur ? cs.time : 0.0f;
+                                const glm::vec2 lens = needLens ? cs.lens : glm::vec2(0);
+                                if (cameraMotion.moves())
+                                    PinholeCamera(cameraMotion.at(times[k]), width_, height_).ray(fx, fy, lens, origins[k], directions[k]);
+                                else
+                                    camera.ray(fx, fy, lens, origins[k], directions[k]);
+                                // never let NaN reach Embree: a non-finite lane is left to the tracer, which drops it
+                                traced[k] = std::isfinite(directions[k].x + directions[k].y + directions[k].z + origins[k].x + origins[k].y + origins[k].z);
                             }
-                            Pixel& pixel = film.at(bx + (k & 3), by + (k >> 2));
-                            pixel.addRadiance(l);
-                            if (first.hit) {
-                                pixel.coverage += 1;
-                                pixel.depth += first.distance * glm::dot(directions[k], camera.forward());
-                                pixel.normal += first.normal;
-                                pixel.albedo += first.albedo;
-                                if (vectors && found[k]) {
+                            PrimaryHit primary[8];
+                            SurfaceHit hits[8];
+                            bool found[8];
+                            renderScene_->intersect8(origins, directions, traced, hits, found, blur ? times : nullptr);
+                            for (int k = 0; k < 8; ++k) {
+                                if (!valid[k]) continue;
+                                primary[k].found = found[k];
+                                if (found[k]) primary[k].hit = hits[k];
+                                FirstHit first;
+                                const glm::vec3 l = tracerAt(times[k]).radiance(origins[k], directions[k], samplers[k], rays, &first, traced[k] ? &primary[k] : nullptr, times[k]);
+                                if (!(std::isfinite(l.x) && std::isfinite(l.y) && std::isfinite(l.z))) {
+                                    ++dropped;
+                                    continue;
+                                }
+                                film.at(bx + (k & 3), by + (k >> 2))
+                                    .addSample(l, first.hit, first.distance * glm::dot(directions[k], camera.forward()), first.normal, first.albedo);
+                                if (first.hit && vectors && found[k]) {
                                     // The surface point in its object's space, then where that point is half a frame either side
                                     const unsigned i = hits[k].instance;
                                     const glm::vec4 local = glm::inverse(renderScene_->worldFromObjectAt(i, times[k])) * glm::vec4(hits[k].position, 1);
@@ -294,17 +252,23 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                             }
                         }
                     }
-                }
-            tileRays[tile] = rays;
-            tileDropped[tile] = dropped;
-            const std::size_t finished = ++done;
-            if (progress) progress(finished, tileCount);
-        }
-    });
+                tileRays[tile] += rays;
+                tileDropped[tile] += dropped;
+                const std::size_t finished = ++done;
+                if (progress) progress(finished, progressTotal);
+            }
+        });
+        if (stopped) break;
+        if (passEnd < spp_) updateActivePixels(film, noiseThreshold_, active);
+        passBegin = passEnd;
+    }
     for (std::size_t t = 0; t < tileCount; ++t) {
         stats.rays += tileRays[t];
         stats.droppedSamples += tileDropped[t];
     }
+    stats.samples = stats.droppedSamples;
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) stats.samples += film.at(x, y).samples;
     stats.renderSeconds = secondsSince(start);
     stats.stopped = stopped;
     return film;

@@ -5,6 +5,7 @@
 
 #include <keyray/render/lights.hpp>
 #include <keyray/render/render_scene.hpp>
+#include <keyray/render/sampler.hpp>
 #include <keyray/render/sampling.hpp>
 #include <keyray/render/texturing.hpp>
 
@@ -38,6 +39,12 @@ struct PrimaryHit {
     SurfaceHit hit;
 };
 
+/// The biased firefly controls, 0 = off (render.clamp_indirect, render.filter_glossy).
+struct PathControls {
+    float clampIndirect = 0;  ///< the largest channel of a sample's light after the first bounce, at most this
+    float filterGlossy = 0;   ///< after a non-specular bounce, lobes are at least this rough
+};
+
 class PathTracer {
 public:
     PathTracer(const RenderScene& scene, const LightSet& lights, const scene::FrameSnapshot& frame, int maxBounces)
@@ -51,7 +58,7 @@ public:
     /// never traced: the result is then NaN, for the caller to drop. With \p primary, the first hit
     /// (of a camera ray) is taken from it instead of being traced.
     /// \p time is the path's time in the shutter, [0, 1]: every ray of the path is traced at it.
-    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Rng& rng, RayCounts& counts, FirstHit* first,
+    glm::vec3 radiance(glm::vec3 origin, glm::vec3 direction, Sampler& sampler, RayCounts& counts, FirstHit* first,
                        const PrimaryHit* primary = nullptr, float time = 0) const;
     /// With the shutter open (seconds \p open to \p close): materials are evaluated at each path's
     /// time, so that a colour changing inside the shutter blends.
@@ -60,6 +67,8 @@ public:
         shutterOpen_ = open;
         shutterClose_ = close;
     }
+
+    void setControls(const PathControls& controls) { controls_ = controls; }
 
 private:
     const RenderScene& scene_;
@@ -70,6 +79,7 @@ private:
     const CameraFootprint* footprint_ = nullptr;
     const scene::SceneDesc* shutterScene_ = nullptr;
     double shutterOpen_ = 0, shutterClose_ = 0;
+    PathControls controls_;
 };
 
 }  // namespace keyray::render
