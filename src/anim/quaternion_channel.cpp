@@ -10,9 +10,9 @@ namespace {
 
 void checkSupported(Interpolation interpolation, long keyIndex) {
     if (interpolation == Interpolation::Step || interpolation == Interpolation::Linear ||
-        interpolation == Interpolation::Ease)
+        interpolation == Interpolation::Ease || interpolation == Interpolation::Hermite)
         return;
-    throw ChannelError("orientation channels support step, linear and ease interpolation, not " +
+    throw ChannelError("orientation channels support step, linear, ease and hermite interpolation, not " +
                            std::string(toString(interpolation)),
                        keyIndex);
 }
@@ -22,7 +22,7 @@ QuatSample constantSample(const glm::dquat& q) { return {q, {0, 0, 0, 0}}; }
 
 }  // namespace
 
-QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant, std::nullopt}}, {}) {}
+QuatChannel::QuatChannel(glm::dquat constant) : QuatChannel({QuatKey{0, constant, std::nullopt, std::nullopt, std::nullopt}}, {}) {}
 
 QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
     : keys_(std::move(keys)), options_(options) {
@@ -42,11 +42,20 @@ QuatChannel::QuatChannel(std::vector<QuatKey> keys, ChannelOptions options)
         if (!std::isfinite(norm) || norm < 1e-12)
             throw ChannelError("quaternion is zero or not finite", index);
         key.value = key.value / norm;
+        scales_.push_back(norm);
         if (key.interpolation) checkSupported(*key.interpolation, index);
+        for (const auto* tangent : {&key.inTangent, &key.outTangent})
+            if (*tangent && !std::isfinite(glm::length(**tangent))) throw ChannelError("tangent is not finite", index);
+        if (segmentInterpolation(key, options_) == Interpolation::Hermite && i + 1 < keys_.size() &&
+            (!key.outTangent || !keys_[i + 1].inTangent))
+            throw ChannelError("a hermite orientation segment needs this key's out tangent and the next key's in tangent", index);
         checkKeyTime(times, i);
         if (i == 0) continue;
         // Shortest path: q and -q are the same rotation; keep neighbours in one hemisphere
-        if (glm::dot(key.value, keys_[i - 1].value) < 0) key.value = -key.value;
+        if (glm::dot(key.value, keys_[i - 1].value) < 0) {
+            key.value = -key.value;
+            scales_.back() = -norm;
+        }
         animated_ |= std::fabs(std::fabs(glm::dot(key.value, keys_[0].value)) - 1.0) > 1e-15;
     }
 }
@@ -73,6 +82,19 @@ QuatSample QuatChannel::sampleInside(double t) const {
             du *= 6.0 * u * (1.0 - u);
             u = u * u * (3.0 - 2.0 * u);
             break;
+        case Interpolation::Hermite: {
+            // The cubic of the components as given, then normalised: q = v / |v|, dq/dt = (v' - q (q.v')) / |v|
+            const std::size_t i = std::size_t(after - keys_.begin()) - 1;
+            const glm::dquat p0 = k0.value * scales_[i], p1 = k1.value * scales_[i + 1];
+            const glm::dquat m0 = *k0.outTangent * h, m1 = *k1.inTangent * h;
+            const double u2 = u * u, u3 = u2 * u;
+            const glm::dquat v = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * m0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * m1;
+            const glm::dquat dv = ((6 * u2 - 6 * u) * p0 + (3 * u2 - 4 * u + 1) * m0 + (-6 * u2 + 6 * u) * p1 + (3 * u2 - 2 * u) * m1) * du;
+            const double length = glm::length(v);
+            if (!(length > 1e-12)) return constantSample(k0.value);
+            const glm::dquat q = v / length;
+            return {q, (dv - q * glm::dot(q, dv)) / length};
+        }
         default:
             break;
     }

@@ -383,23 +383,17 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
     auto q = [&](std::size_t i) { return glm::dquat(values[4 * i + 3], values[4 * i], values[4 * i + 1], values[4 * i + 2]); };  // x y z w
     std::vector<anim::QuatKey> keys;
     for (std::size_t k = 0; k < times.size(); ++k) {
-        if (per == 1) {
-            keys.push_back({times[k], q(k), kind});
-            continue;
+        anim::QuatKey key;
+        key.time = times[k];
+        key.value = q(per * k + per / 2);
+        if (per == 3) {  // the spec's cubic Hermite of the components, normalised: exact in the channel
+            key.inTangent = q(3 * k);
+            key.outTangent = q(3 * k + 2);
         }
-        // The spec's cubic Hermite of the components, normalised, sampled for slerp
-        keys.push_back({times[k], q(3 * k + 1), anim::Interpolation::Linear});
-        if (k + 1 == times.size()) break;
-        const double h = times[k + 1] - times[k];
-        const glm::dquat p0 = q(3 * k + 1), b0 = q(3 * k + 2), a1 = q(3 * (k + 1)), p1 = q(3 * (k + 1) + 1);
-        for (int sub = 1; sub < 16; ++sub) {
-            const double u = sub / 16.0, u2 = u * u, u3 = u2 * u;
-            const glm::dquat v = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * h * b0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * h * a1;
-            keys.push_back({times[k] + u * h, glm::normalize(v), anim::Interpolation::Linear});
-        }
+        keys.push_back(key);
     }
     try {
-        return QuatChannel(keys, {anim::Interpolation::Linear, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        return QuatChannel(keys, {kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }

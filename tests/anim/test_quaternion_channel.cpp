@@ -7,7 +7,10 @@
 
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 namespace keyray::anim {
 namespace {
@@ -71,6 +74,66 @@ TEST(QuatChannel, RejectsUnsupportedModesAndZeroQuaternions) {
     } catch (const ChannelError& e) {
         EXPECT_STREQ(e.what(), "key 0: quaternion is zero or not finite");
     }
+}
+
+/// The angle between two rotations, accurate near zero (acos of a dot product is not)
+double preciseAngle(const glm::dquat& a, const glm::dquat& b) {
+    const glm::dquat d = glm::conjugate(glm::normalize(a)) * glm::normalize(b);
+    return 2 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::fabs(d.w));
+}
+
+TEST(QuatChannel, HermiteIsTheNormalisedCubicOfTheComponents) {
+    // Keys not unit, alternating in sign, uneven times, and tangents per second: glTF's CUBICSPLINE
+    std::uint64_t state = 12345;
+    auto random = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) / double(1ull << 53) * 2 - 1;
+    };
+    auto randomQuat = [&] { return glm::dquat(random(), random(), random(), random()); };
+    const double times[5] = {0, 0.4, 1.5, 1.7, 3};
+    std::vector<QuatKey> keys;
+    for (int k = 0; k < 5; ++k) {
+        QuatKey key;
+        key.time = times[k];
+        key.value = (k % 2 ? -1.0 : 1.0) * glm::normalize(randomQuat()) * (1 + 0.1 * random());
+        key.inTangent = randomQuat();
+        key.outTangent = randomQuat();
+        keys.push_back(key);
+    }
+    const QuatChannel channel(keys, {Interpolation::Hermite, {}, {}});
+    double worst = 0;
+    for (double t = -0.5; t <= 3.5; t += 1.0 / 64) {
+        const double clamped = std::clamp(t, 0.0, 3.0);
+        int k = 0;
+        while (k < 3 && clamped >= times[k + 1]) ++k;
+        const double h = times[k + 1] - times[k], s = (clamped - times[k]) / h, s2 = s * s, s3 = s2 * s;
+        const glm::dquat direct = (2 * s3 - 3 * s2 + 1) * keys[std::size_t(k)].value + h * (s3 - 2 * s2 + s) * *keys[std::size_t(k)].outTangent +
+                                  (-2 * s3 + 3 * s2) * keys[std::size_t(k) + 1].value + h * (s3 - s2) * *keys[std::size_t(k) + 1].inTangent;
+        const QuatSample sample = channel.sample(t);
+        worst = std::max(worst, preciseAngle(sample.value, direct));
+        EXPECT_NEAR(glm::length(sample.value), 1, 1e-12);
+        // The derivative against a central difference inside a segment
+        if (t > 0.01 && t < 2.99 && std::fabs(t - 0.4) > 0.01 && std::fabs(t - 1.5) > 0.01 && std::fabs(t - 1.7) > 0.01) {
+            const double e = 1e-6;
+            glm::dquat a = channel.value(t - e), b = channel.value(t + e);
+            if (glm::dot(a, sample.value) < 0) a = -a;
+            if (glm::dot(b, sample.value) < 0) b = -b;
+            const glm::dquat fd = (b - a) / (2 * e), d = glm::dot(sample.value, glm::normalize(direct)) < 0 ? -sample.derivative : sample.derivative;
+            const glm::dquat sd = glm::dot(sample.value, a) < 0 ? -d : d;
+            EXPECT_NEAR(glm::length(fd - sd), 0, 1e-5 * (1 + glm::length(fd))) << t;
+        }
+    }
+    EXPECT_LT(worst, 1e-9);
+}
+
+TEST(QuatChannel, HermiteNeedsItsTangents) {
+    QuatKey a, b;
+    a.time = 0;
+    b.time = 1;
+    b.inTangent = glm::dquat(0, 0, 0, 0);
+    EXPECT_THROW(QuatChannel({a, b}, {Interpolation::Hermite, {}, {}}), ChannelError);
+    a.outTangent = glm::dquat(0, 0, 0, 0);
+    EXPECT_NO_THROW(QuatChannel({a, b}, {Interpolation::Hermite, {}, {}}));
 }
 
 }  // namespace

@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +92,45 @@ TEST(Gltf, MissingFileIsMissingInput) {
         EXPECT_STREQ(e.what(), "scene.yaml:3:5: objects[0].gltf: /nonexistent/nope.gltf: no such file");
         EXPECT_EQ(e.kind(), ErrorKind::MissingInput);
     }
+}
+
+// CUBICSPLINE rotation keys at 0, 1 and 2.5 s alternating in sign (q and -q are one rotation, but the
+// spec's cubic of the components is not sign-blind): (in, value, out) x (x, y, z, w)
+const float kRotationTimes[3] = {0, 1, 2.5};
+const float kRotationSpline[9][4] = {{0, 0, 0, 0},     {0, 0, 0, 1},        {0.5f, 0.2f, 0, 0},
+                                     {0, 0.3f, 0.1f, 0}, {0, -0.7071f, 0, -0.7071f}, {0.1f, 0, -0.4f, 0.2f},
+                                     {0.2f, 0, 0, 0.1f}, {0.6f, 0, 0.8f, 0},  {0, 0, 0, 0}};
+
+TEST(Gltf, CubicSplineRotationIsExact) {
+    const auto dir = std::filesystem::temp_directory_path() / ("keyray-gltf-rot-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream bin(dir / "rot.bin", std::ios::binary);
+        bin.write(reinterpret_cast<const char*>(kRotationTimes), sizeof kRotationTimes);
+        bin.write(reinterpret_cast<const char*>(kRotationSpline), sizeof kRotationSpline);
+    }
+    std::ofstream(dir / "rot.gltf") << R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "rot.bin", "byteLength": 156}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12}, {"buffer": 0, "byteOffset": 12, "byteLength": 144}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "SCALAR", "min": [0], "max": [2.5]},
+                {"bufferView": 1, "componentType": 5126, "count": 9, "type": "VEC4"}],
+  "nodes": [{"name": "turner"}], "scenes": [{"nodes": [0]}],
+  "animations": [{"channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}],
+                  "samplers": [{"input": 0, "output": 1, "interpolation": "CUBICSPLINE"}]}]})";
+    const SceneDesc s = parseScene("keyray: 1\nobjects:\n  - {name: m, gltf: rot.gltf}\n", "scene.yaml", dir.string());
+    const ObjectDesc& turner = s.objects[std::size_t(s.findObject("m/turner"))];
+    ASSERT_TRUE(turner.orientation);
+    auto q = [](int i) { return glm::dquat(kRotationSpline[i][3], kRotationSpline[i][0], kRotationSpline[i][1], kRotationSpline[i][2]); };
+    double worst = 0;
+    for (double t = 0; t <= 2.5; t += 1.0 / 96) {
+        const int k = t < 1 ? 0 : 1;
+        const double h = kRotationTimes[k + 1] - kRotationTimes[k], u = (t - kRotationTimes[k]) / h, u2 = u * u, u3 = u2 * u;
+        const glm::dquat direct = glm::normalize((2 * u3 - 3 * u2 + 1) * q(3 * k + 1) + h * (u3 - 2 * u2 + u) * q(3 * k + 2) +
+                                                 (-2 * u3 + 3 * u2) * q(3 * k + 4) + h * (u3 - u2) * q(3 * k + 3));
+        const glm::dquat d = glm::conjugate(direct) * turner.orientation->value(t);
+        worst = std::max(worst, 2 * std::atan2(glm::length(glm::dvec3(d.x, d.y, d.z)), std::fabs(d.w)));
+    }
+    EXPECT_LT(worst, 1e-9);
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -16,9 +16,15 @@ namespace keyray::anim {
 struct QuatKey {
     double time = 0;
     glm::dquat value{1, 0, 0, 0};
-    /// Interpolation of the segment that starts at this key: step, linear (slerp) or ease (slerp with
-    /// an eased parameter). The channel's when unset.
+    /// Interpolation of the segment that starts at this key: step, linear (slerp), ease (slerp with
+    /// an eased parameter) or hermite (below). The channel's when unset.
     std::optional<Interpolation> interpolation;
+    /// Hermite: the slopes of the four components (w, x, y, z) per second, arriving at and leaving this
+    /// key. A hermite segment is the cubic Hermite of the components as given (not normalised, not
+    /// sign-flipped), with these slopes scaled by the segment's length, then normalised: glTF's
+    /// CUBICSPLINE rotation exactly. Both keys of a hermite segment need their tangent.
+    std::optional<glm::dquat> inTangent{};
+    std::optional<glm::dquat> outTangent{};
 };
 
 /// A value of an orientation channel and its time derivative dq/dt (a quaternion, not an angular
@@ -30,7 +36,7 @@ struct QuatSample {
 
 /// A key-framed orientation. The shortest path between neighbouring keys is fixed once, when the
 /// channel is built, by flipping the sign of a key whose dot product with its predecessor is negative.
-/// Supports the step, linear and ease interpolations and the hold, cycle and pingpong extrapolations;
+/// Supports the step, linear, ease and hermite interpolations and the hold, cycle and pingpong extrapolations;
 /// the others throw ChannelError (linear or cycle-offset extrapolation of a rotation has no single
 /// meaning). Keys follow the same time rules as Channel (jumps allowed, order required).
 class QuatChannel {
@@ -48,6 +54,7 @@ private:
     QuatSample sampleInside(double t) const;
 
     std::vector<QuatKey> keys_;
+    std::vector<double> scales_;  ///< per key: the value as given is keys_[i].value * scales_[i] (norm and sign)
     ChannelOptions options_;
     bool animated_ = false;
 };

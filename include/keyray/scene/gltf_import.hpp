@@ -14,8 +14,8 @@ namespace keyray::scene {
 /// into the scene's objects, or -1), numbered from \p firstIndex. Animation times are seconds from the
 /// first frame. Node transforms (TRS or matrix) and animated translation, rotation and scale:
 /// STEP -> step, LINEAR -> linear (slerp for rotations), CUBICSPLINE -> Hermite with the file's in and out
-/// tangents (rotations: the spec's cubic of the quaternion components, normalised, resampled 16 times
-/// per segment for slerp). Skins and morph targets become a Deformer (deform.hpp) on the primitive's object:
+/// tangents (rotations: the spec's cubic of the quaternion components, normalised, exactly: a hermite
+/// QuatChannel). Skins and morph targets become a Deformer (deform.hpp) on the primitive's object:
 /// joints are the nodes' objects, skinned vertices are in the import root's space (parentIndex), morph
 /// weights are animated by the nodes' "weights" channels (else the node's or the mesh's weights). Throws keyray::Error.
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex);
