@@ -113,6 +113,13 @@ Command addValidate(CLI::App& app) {
                 const scene::SceneDesc scene = scene::loadScene(o->scene);
                 const auto channels = scene::listChannels(scene);
                 printSummary(scene, channels, out);
+                for (const scene::ObjectDesc& object : scene.objects) {
+                    // A model's animation clips, with their lengths, and the one that plays
+                    if (object.clips.empty()) continue;
+                    out << "clips of " << escapeControl(object.name) << ":\n";
+                    for (const scene::ClipInfo& clip : object.clips)
+                        out << "  " << escapeControl(clip.name) << "  " << formatNumber(clip.length) << " s" << (clip.playing ? "  (playing)" : "") << "\n";
+                }
                 if (o->channels)
                     for (const auto& c : channels) out << "  " << c.name << (c.animated && !c.keyTimes.empty() ? "  (animated)" : "") << "\n";
                 // Valid, but a frame would show the inside of an object or one surface filling the view

@@ -317,9 +317,44 @@ anim::Interpolation interpolationOf(const std::string& path, const std::string& 
     fail(path, "unknown animation interpolation '" + name + "'");
 }
 
+/// Where the playing clip sits in the scene's timeline (ClipPlacement, with the clip's length)
+struct ClipTiming {
+    double offset = 0, speed = 1, length = 0;
+    bool loop = false;
+    anim::ChannelOptions options(anim::Interpolation kind) const {
+        return {kind, anim::Extrapolation::Hold, loop ? anim::Extrapolation::Cycle : anim::Extrapolation::Hold};
+    }
+};
+
+/// Moves a channel's keys into the scene's timeline: t -> offset + t / speed, slopes x speed. A looping
+/// channel is first held from time 0 and up to the clip's end (step keys), so that every channel of the
+/// clip repeats with the clip's period, not its own.
+template <typename K>
+void placeKeys(std::vector<K>& keys, const ClipTiming& timing) {
+    if (timing.loop && !keys.empty()) {
+        if (keys.front().time > 0) {
+            K first = keys.front();
+            first.time = 0;
+            first.interpolation = anim::Interpolation::Step;
+            keys.insert(keys.begin(), first);
+        }
+        if (keys.back().time < timing.length) {
+            keys.back().interpolation = anim::Interpolation::Step;
+            K last = keys.back();
+            last.time = timing.length;
+            keys.push_back(last);
+        }
+    }
+    for (K& key : keys) {
+        key.time = timing.offset + key.time / timing.speed;
+        if (key.inTangent) *key.inTangent *= timing.speed;
+        if (key.outTangent) *key.outTangent *= timing.speed;
+    }
+}
+
 /// A vec3 channel from a sampler: CUBICSPLINE outputs are (in-tangent, value, out-tangent) triples, the
 /// tangents per second, which keyray's Hermite keys take as they are (it scales them by the segment)
-Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 3);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -339,7 +374,8 @@ Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const
         keys.push_back(key);
     }
     try {
-        return Vec3Channel(keys, {kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        placeKeys(keys, timing);
+        return Vec3Channel(keys, timing.options(kind));
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }
@@ -347,7 +383,8 @@ Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const
 
 /// The morph weight channels of a sampler: one scalar channel per target (\p targets values per key,
 /// CUBICSPLINE as (in-tangents, values, out-tangents) blocks of \p targets)
-std::vector<ScalarChannel> weightChannels(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, std::size_t targets) {
+std::vector<ScalarChannel> weightChannels(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, std::size_t targets,
+                                          const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 1);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -367,7 +404,8 @@ std::vector<ScalarChannel> weightChannels(const std::string& path, const tinyglt
             keys.push_back(key);
         }
         try {
-            channels.emplace_back(keys, anim::ChannelOptions{kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+            placeKeys(keys, timing);
+            channels.emplace_back(keys, timing.options(kind));
         } catch (const anim::ChannelError& e) {
             fail(path, std::string("animation: ") + e.what());
         }
@@ -375,7 +413,7 @@ std::vector<ScalarChannel> weightChannels(const std::string& path, const tinyglt
     return channels;
 }
 
-QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 4);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -393,7 +431,8 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
         keys.push_back(key);
     }
     try {
-        return QuatChannel(keys, {kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        placeKeys(keys, timing);
+        return QuatChannel(keys, timing.options(kind));
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }
@@ -537,9 +576,26 @@ tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
     return callbacks;
 }
 
+/// The animation \p wanted names (its name, else its index; empty: the first; "none": none), or -1
+int chooseClip(const std::string& path, const tinygltf::Model& model, const std::string& wanted) {
+    if (wanted == "none" || (wanted.empty() && model.animations.empty())) return -1;
+    if (wanted.empty()) return 0;
+    for (std::size_t a = 0; a < model.animations.size(); ++a)
+        if (model.animations[a].name == wanted) return int(a);
+    if (!wanted.empty() && wanted.size() < 9 && std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        const int index = std::stoi(wanted);
+        if (std::size_t(index) < model.animations.size()) return index;
+    }
+    std::string names;
+    for (std::size_t a = 0; a < model.animations.size(); ++a)
+        names += (a ? ", " : "") + (model.animations[a].name.empty() ? std::to_string(a) : "'" + model.animations[a].name + "'");
+    fail(path, "no animation '" + wanted + "' (" + (names.empty() ? "the file has none" : "it has " + names) + ")");
+}
+
 }  // namespace
 
-std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex) {
+std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex, const ClipPlacement& clip,
+                                   std::vector<ClipInfo>* clips) {
     requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
@@ -654,25 +710,41 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         if (o.parent < 0) o.parent = parentIndex;
     }
     std::map<int, std::vector<ScalarChannel>> nodeWeights;  // animated morph weights by node
-    // Animations: every channel of every animation, on its node's object
-    for (const tinygltf::Animation& animation : model.animations)
+    // The clips and their lengths; only the chosen one plays, each of its channels on its node's object
+    std::vector<ClipInfo> infos;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        ClipInfo info;
+        info.name = model.animations[a].name.empty() ? "animation " + std::to_string(a) : model.animations[a].name;
+        for (const tinygltf::AnimationSampler& sampler : model.animations[a].samplers)
+            for (float t : readFloats(path, model, sampler.input, 1)) info.length = std::max(info.length, double(t));
+        infos.push_back(info);
+    }
+    const int playing = chooseClip(path, model, clip.animation);
+    if (playing >= 0) infos[std::size_t(playing)].playing = true;
+    if (!(clip.speed > 0) || !std::isfinite(clip.speed) || !std::isfinite(clip.offset)) fail(path, "a clip's speed must be above 0 and its offset finite");
+    const ClipTiming timing{clip.offset, clip.speed, playing >= 0 ? infos[std::size_t(playing)].length : 0, clip.loop};
+    if (clips) *clips = infos;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        if (int(a) != playing) continue;
+        const tinygltf::Animation& animation = model.animations[a];
         for (const tinygltf::AnimationChannel& channel : animation.channels) {
             if (channel.sampler < 0 || std::size_t(channel.sampler) >= animation.samplers.size()) fail(path, "an animation channel names a sampler that does not exist");
             if (!objectOfNode.count(channel.target_node)) fail(path, "an animation channel targets a node that does not exist");
             ObjectDesc& o = objects[std::size_t(objectOfNode[channel.target_node] - firstIndex)];
             const tinygltf::AnimationSampler& sampler = animation.samplers[std::size_t(channel.sampler)];
-            if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler);
-            else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler);
-            else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler);
+            if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler, timing);
+            else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler, timing);
+            else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler, timing);
             else if (channel.target_path == "weights") {
                 const tinygltf::Node& node = model.nodes[std::size_t(channel.target_node)];
                 std::size_t targets = 0;
                 if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size())
                     for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) targets = std::max(targets, prim.targets.size());
                 if (targets == 0) fail(path, "an animation of morph weights targets node " + std::to_string(channel.target_node) + ", whose mesh has no morph targets");
-                nodeWeights[channel.target_node] = weightChannels(path, model, sampler, targets);
+                nodeWeights[channel.target_node] = weightChannels(path, model, sampler, targets, timing);
             }
         }
+    }
 
     // Deforming primitives: morph targets and skins, shared where nothing of a node's own animates them
     std::map<int, std::shared_ptr<const Skin>> skins;

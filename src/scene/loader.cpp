@@ -318,7 +318,21 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     if (const Node* n = map.get("parent")) parent = PendingName{n, map.path("parent"), text(L, *n, map.path("parent"))};
     if (const Node* n = map.get("gltf")) {
         if (!o.shape.isEmpty()) L.fail(*n, path, "an object with 'gltf' holds the imported nodes: give it no 'shape'");
-        o.gltf = L.resolve(text(L, *n, map.path("gltf")));  // imported when the object has its index
+        // `gltf: FILE`, or `gltf: {file, animation, speed, offset, loop}`; imported when the object has its index
+        if (n->kind == Kind::Map) {
+            MapReader clip(L, *n, map.path("gltf"));
+            o.gltf = L.resolve(text(L, clip.require("file"), clip.path("file")));
+            if (const Node* a = clip.get("animation")) o.clip.animation = text(L, *a, clip.path("animation"));
+            if (const Node* v = clip.get("speed")) {
+                o.clip.speed = number(L, *v, clip.path("speed"));
+                if (!(o.clip.speed > 0)) L.fail(*v, clip.path("speed"), "expected a number above 0");
+            }
+            if (const Node* v = clip.get("offset")) o.clip.offset = number(L, *v, clip.path("offset"));
+            if (const Node* v = clip.get("loop")) o.clip.loop = boolean(L, *v, clip.path("loop"));
+            clip.finish();
+        } else {
+            o.gltf = L.resolve(text(L, *n, map.path("gltf")));
+        }
     }
     map.finish();
     return o;
@@ -491,7 +505,8 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 const int importRoot = int(scene.objects.size()) - 1;
                 std::vector<ObjectDesc> imported;
                 try {
-                    imported = importGltf(file, scene.objects.back().name, importRoot, importRoot + 1);
+                    imported = importGltf(file, scene.objects.back().name, importRoot, importRoot + 1, scene.objects.back().clip,
+                                          &scene.objects.back().clips);
                 } catch (const Error& e) {
                     // Where in the scene the file was named, then what is wrong with it (its kind kept)
                     std::ostringstream out;

@@ -133,5 +133,73 @@ TEST(Gltf, CubicSplineRotationIsExact) {
     std::filesystem::remove_all(dir);
 }
 
+// Two clips: "A" moves mover to (1, 0, 0) in 1 s and other to (0, 0, 1) in 0.5 s; "B" moves mover to
+// (0, 4, 0) in 2 s
+std::filesystem::path writeClips() {
+    const auto dir = std::filesystem::temp_directory_path() / ("keyray-gltf-clips-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    const float data[] = {0, 1, /**/ 0, 0, 0, 1, 0, 0, /**/ 0, 0.5f, /**/ 0, 0, 0, 0, 0, 1, /**/ 0, 2, /**/ 0, 0, 0, 0, 4, 0};
+    std::ofstream(dir / "clips.bin", std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    std::ofstream(dir / "clips.gltf") << R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "clips.bin", "byteLength": 96}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 32, "byteLength": 8}, {"buffer": 0, "byteOffset": 40, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 64, "byteLength": 8}, {"buffer": 0, "byteOffset": 72, "byteLength": 24}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"},
+                {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [0.5]},
+                {"bufferView": 3, "componentType": 5126, "count": 2, "type": "VEC3"},
+                {"bufferView": 4, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [2]},
+                {"bufferView": 5, "componentType": 5126, "count": 2, "type": "VEC3"}],
+  "nodes": [{"name": "mover"}, {"name": "other"}], "scenes": [{"nodes": [0, 1]}],
+  "animations": [{"name": "A", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}},
+                                            {"sampler": 1, "target": {"node": 1, "path": "translation"}}],
+                  "samplers": [{"input": 0, "output": 1}, {"input": 2, "output": 3}]},
+                 {"name": "B", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
+                  "samplers": [{"input": 4, "output": 5}]}]})";
+    return dir;
+}
+
+glm::dvec3 clipPosition(const std::string& dir, const std::string& gltf, const char* node, double t) {
+    const SceneDesc s = parseScene("keyray: 1\nobjects:\n  - {name: m, gltf: " + gltf + "}\n", "scene.yaml", dir);
+    return s.objects[std::size_t(s.findObject(std::string("m/") + node))].position.value(t);
+}
+
+TEST(GltfClips, SelectionByNameIndexDefaultAndNone) {
+    const std::string dir = writeClips().string();
+    EXPECT_EQ(clipPosition(dir, "clips.gltf", "mover", 0.5), glm::dvec3(0.5, 0, 0));  // the first, as viewers do
+    EXPECT_EQ(clipPosition(dir, "{file: clips.gltf, animation: B}", "mover", 1), glm::dvec3(0, 2, 0));
+    EXPECT_EQ(clipPosition(dir, "{file: clips.gltf, animation: 1}", "mover", 1), glm::dvec3(0, 2, 0));
+    EXPECT_EQ(clipPosition(dir, "{file: clips.gltf, animation: B}", "other", 1), glm::dvec3(0, 0, 0));  // A's channels do not play
+    EXPECT_EQ(clipPosition(dir, "{file: clips.gltf, animation: none}", "mover", 0.5), glm::dvec3(0, 0, 0));
+    const SceneDesc s = parseScene("keyray: 1\nobjects:\n  - {name: m, gltf: clips.gltf}\n", "scene.yaml", dir);
+    ASSERT_EQ(s.objects[0].clips.size(), 2u);
+    EXPECT_EQ(s.objects[0].clips[0].name, "A");
+    EXPECT_EQ(s.objects[0].clips[0].length, 1.0);
+    EXPECT_TRUE(s.objects[0].clips[0].playing);
+    EXPECT_EQ(s.objects[0].clips[1].length, 2.0);
+    try {
+        clipPosition(dir, "{file: clips.gltf, animation: Walk}", "mover", 0);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), ("scene.yaml:3:5: objects[0].gltf: " + dir + "/clips.gltf: no animation 'Walk' (it has 'A', 'B')").c_str());
+        EXPECT_EQ(e.kind(), ErrorKind::Data);
+    }
+    std::filesystem::remove_all(dir);
+}
+
+TEST(GltfClips, SpeedOffsetAndLoopPlaceTheClip) {
+    const std::string dir = writeClips().string();
+    const std::string placed = "{file: clips.gltf, speed: 2, offset: 1}";
+    EXPECT_EQ(clipPosition(dir, placed, "mover", 0.5), glm::dvec3(0, 0, 0));        // before the offset: held
+    EXPECT_EQ(clipPosition(dir, placed, "mover", 1.25), glm::dvec3(0.5, 0, 0));     // clip time 0.5
+    EXPECT_EQ(clipPosition(dir, placed, "mover", 3), glm::dvec3(1, 0, 0));          // ended: held
+    const std::string looped = "{file: clips.gltf, loop: true}";
+    EXPECT_NEAR(clipPosition(dir, looped, "mover", 2.25).x, 0.25, 1e-12);           // third time round
+    EXPECT_NEAR(clipPosition(dir, looped, "other", 1.25).z, 0.5, 1e-12);
+    // other's keys end at 0.5 s but it repeats with the clip's period (1 s), held in between
+    EXPECT_NEAR(clipPosition(dir, looped, "other", 1.75).z, 1, 1e-12);
+    std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace keyray::scene

@@ -18,6 +18,10 @@ namespace keyray::scene {
 /// QuatChannel). Skins and morph targets become a Deformer (deform.hpp) on the primitive's object:
 /// joints are the nodes' objects, skinned vertices are in the import root's space (parentIndex), morph
 /// weights are animated by the nodes' "weights" channels (else the node's or the mesh's weights). Throws keyray::Error.
-std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex);
+/// Only one animation plays: \p clip's (by name or index; the first by default, as viewers do; "none":
+/// none), placed in the scene's timeline by its offset, speed and loop. \p clips, when given, receives
+/// every animation of the file with its length.
+std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex,
+                                   const ClipPlacement& clip = {}, std::vector<ClipInfo>* clips = nullptr);
 
 }  // namespace keyray::scene

@@ -6,6 +6,7 @@
 #include <keyray/anim/channel.hpp>
 #include <keyray/anim/quaternion_channel.hpp>
 #include <keyray/environments/registry.hpp>
+#include <keyray/scene/clips.hpp>
 #include <keyray/scene/deform.hpp>
 #include <keyray/lights/registry.hpp>
 #include <keyray/materials/registry.hpp>
@@ -150,6 +151,8 @@ struct ObjectDesc {
     ScalarChannel visible{1.0};              ///< visible where >= 0.5; step interpolated
     int parent = -1;                         ///< index into SceneDesc::objects
     std::string gltf;                        ///< a glTF file whose nodes are imported as this empty's children
+    ClipPlacement clip;                      ///< with gltf: which of its animations plays, and when
+    std::vector<ClipInfo> clips;             ///< with gltf: the file's animations (filled by the import)
     /// Morph targets and skin of a mesh shape whose vertices move (deform.hpp), or null for a rigid shape.
     std::shared_ptr<const Deformer> deformer;
 };
