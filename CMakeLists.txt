@@ -182,7 +182,7 @@ if(KEYRAY_BUILD_TESTS)
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured)
+  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured skinned morph)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()
