@@ -245,8 +245,8 @@ UpdateStats RenderScene::update(const scene::FrameSnapshot& frame) {
             ++stats.changed;
         }
     }
-    stats.updateSeconds = secondsSince(start);
     updateDeformed(frame, stats);
+    stats.updateSeconds = secondsSince(start);  // deformed vertices and refits included
     const auto commit = std::chrono::steady_clock::now();
     rtcCommitScene(top_);
     stats.commitSeconds = secondsSince(commit);

@@ -73,10 +73,10 @@ struct SurfaceHit {
 };
 
 struct UpdateStats {
-    double updateSeconds = 0;  ///< setting transforms and flags
+    double updateSeconds = 0;  ///< setting transforms and flags, and deformSeconds
     double commitSeconds = 0;  ///< rtcCommitScene of the top level
     std::size_t changed = 0;   ///< instances whose transform or visibility changed
-    double deformSeconds = 0;  ///< writing deformed vertices and refitting their BVHs
+    double deformSeconds = 0;  ///< writing deformed vertices and refitting their BVHs (part of updateSeconds)
     std::size_t deformed = 0;  ///< deforming prototypes refitted
 };
 
