@@ -156,6 +156,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_gltf_deform.cpp
+    tests/scene/test_gltf_strict.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp

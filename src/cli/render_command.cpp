@@ -287,6 +287,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     // Valid but degenerate (a camera at its look-at point, a fov past 180, an object too large to trace)
     if (!options.quiet)
         for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
+    if (!options.quiet)
+        for (const auto& warning : scene.warnings) err << "keyray: warning: " << escapeControl(warning) << "\n";
 
     // Temporaries of runs that were killed (SIGKILL, a power loss) are removed first
     if (!options.check) {

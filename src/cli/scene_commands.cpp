@@ -125,6 +125,7 @@ Command addValidate(CLI::App& app) {
                 // Valid, but a frame would show the inside of an object or one surface filling the view
                 for (const auto& problem : scene::checkCameraClearance(scene)) err << "keyray: warning: " << problem.message() << "\n";
                 for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
+                for (const auto& warning : scene.warnings) err << "keyray: warning: " << escapeControl(warning) << "\n";
                 return int(kExitOk);
             }};
 }

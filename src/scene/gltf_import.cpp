@@ -124,6 +124,13 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
     return readAccessor(path, m, index, components, Numbers::Normalized);
 }
 
+/// A vertex attribute (POSITION, NORMAL, TANGENT, TEXCOORD_n): floats or normalised integers, and with
+/// KHR_mesh_quantization plain integers too (a node's transform then scales them, as the extension says)
+std::vector<float> readVertexAttribute(const std::string& path, const tinygltf::Model& m, int index, int components) {
+    const bool quantized = std::find(m.extensionsUsed.begin(), m.extensionsUsed.end(), "KHR_mesh_quantization") != m.extensionsUsed.end();
+    return readAccessor(path, m, index, components, quantized ? Numbers::Integers : Numbers::Normalized);
+}
+
 /// The vertex attributes of a primitive beside its positions: TEXCOORD_0 and _1, TANGENT, COLOR_0.
 void readAttributes(const std::string& path, const tinygltf::Model& model, const tinygltf::Primitive& prim, MeshData& data) {
     const std::size_t count = data.positions.size();
@@ -137,12 +144,12 @@ void readAttributes(const std::string& path, const tinygltf::Model& model, const
     for (int set = 0; set < 2; ++set) {
         const int index = attribute(set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
         if (index < 0) continue;
-        const std::vector<float> uv = readFloats(path, model, index, 2);
+        const std::vector<float> uv = readVertexAttribute(path, model, index, 2);
         for (std::size_t i = 0; i < uv.size(); i += 2) data.attributes.uv[set].emplace_back(uv[i], uv[i + 1]);
         check(data.attributes.uv[set].size(), set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
     }
     if (const int index = attribute("TANGENT"); index >= 0) {
-        const std::vector<float> t = readFloats(path, model, index, 4);
+        const std::vector<float> t = readVertexAttribute(path, model, index, 4);
         for (std::size_t i = 0; i < t.size(); i += 4) {
             const glm::vec3 xyz(t[i], t[i + 1], t[i + 2]);
             const float length = glm::length(xyz);
@@ -576,6 +583,93 @@ tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
     return callbacks;
 }
 
+/// A message of tinygltf's, at most 200 characters (a broken data: URI is quoted whole otherwise)
+std::string shortMessage(const std::string& message) {
+    return message.size() <= 200 ? message : message.substr(0, 120) + "... (" + std::to_string(message.size()) + " characters)";
+}
+
+/// The extensions keyray reads (the others are ignored, with one warning each, or refused when required)
+const std::vector<std::string>& supportedExtensions() {
+    static const std::vector<std::string> names{"KHR_materials_emissive_strength", "KHR_materials_transmission", "KHR_materials_ior",
+                                                "KHR_texture_transform", "KHR_mesh_quantization"};
+    return names;
+}
+
+/// asset.version must be 2.x; an unsupported required extension is an error, an unsupported used one a warning
+void checkVersionAndExtensions(const std::string& path, const tinygltf::Model& model, std::vector<std::string>* warnings) {
+    const std::string& version = model.asset.version;
+    if (version.size() < 2 || version[0] != '2' || version[1] != '.') fail(path, "asset.version: '" + shortMessage(version) + "' (keyray reads glTF 2.x)");
+    auto supported = [](const std::string& name) {
+        return std::find(supportedExtensions().begin(), supportedExtensions().end(), name) != supportedExtensions().end();
+    };
+    for (std::size_t i = 0; i < model.extensionsRequired.size(); ++i)
+        if (!supported(model.extensionsRequired[i]))
+            fail(path, "extensionsRequired[" + std::to_string(i) + "]: '" + shortMessage(model.extensionsRequired[i]) + "' is not supported");
+    if (warnings)
+        for (const std::string& name : model.extensionsUsed)
+            if (!supported(name)) warnings->push_back(path + ": extension '" + shortMessage(name) + "' is not supported and is ignored");
+}
+
+/// The nodes to import: those under the file's `scene` (else its first scene; with no scenes, under every
+/// root). A node with two parents, or a cycle, is an error naming the node.
+std::vector<char> nodesInScene(const std::string& path, const tinygltf::Model& model) {
+    const std::size_t count = model.nodes.size();
+    std::vector<int> parents(count, -1);
+    for (std::size_t n = 0; n < count; ++n)
+        for (std::size_t c = 0; c < model.nodes[n].children.size(); ++c) {
+            const int child = model.nodes[n].children[c];
+            const std::string where = "nodes[" + std::to_string(n) + "].children[" + std::to_string(c) + "]";
+            if (child < 0 || std::size_t(child) >= count) fail(path, where + ": node " + std::to_string(child) + " does not exist");
+            if (parents[std::size_t(child)] >= 0) fail(path, where + ": node " + std::to_string(child) + " already has a parent (node " + std::to_string(parents[std::size_t(child)]) + ")");
+            parents[std::size_t(child)] = int(n);
+        }
+    // Every node reaches a root unless it is on a cycle (each node has at most one parent now)
+    for (std::size_t n = 0; n < count; ++n) {
+        std::size_t steps = 0;
+        for (int p = parents[n]; p >= 0; p = parents[std::size_t(p)])
+            if (++steps > count) fail(path, "nodes[" + std::to_string(n) + "]: its parents form a cycle");
+    }
+    std::vector<int> roots;
+    if (!model.scenes.empty()) {
+        const int chosen = model.defaultScene >= 0 ? model.defaultScene : 0;
+        if (std::size_t(chosen) >= model.scenes.size()) fail(path, "scene: scene " + std::to_string(chosen) + " does not exist");
+        roots = model.scenes[std::size_t(chosen)].nodes;
+        for (std::size_t r = 0; r < roots.size(); ++r)
+            if (roots[r] < 0 || std::size_t(roots[r]) >= count || parents[std::size_t(roots[r])] >= 0)
+                fail(path, "scenes[" + std::to_string(chosen) + "].nodes[" + std::to_string(r) + "]: node " + std::to_string(roots[r]) + " is not a root node");
+    } else {
+        for (std::size_t n = 0; n < count; ++n)
+            if (parents[n] < 0) roots.push_back(int(n));
+    }
+    std::vector<char> in(count, 0);
+    std::vector<int> stack(roots);
+    while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        in[std::size_t(n)] = 1;
+        for (int child : model.nodes[std::size_t(n)].children) stack.push_back(child);
+    }
+    return in;
+}
+
+/// A primitive mode's name, for the warning about modes that are not imported
+std::string modeName(int mode) {
+    static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    return mode >= 0 && mode < 4 ? names[mode] : std::to_string(mode);
+}
+
+/// Triangle strips and fans as a triangle list (a strip's odd triangles turned to keep the winding)
+std::vector<unsigned> triangleList(const std::vector<unsigned>& indices, int mode) {
+    if (mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) return indices;
+    std::vector<unsigned> out;
+    for (std::size_t i = 2; i < indices.size(); ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN) out.insert(out.end(), {indices[0], indices[i - 1], indices[i]});
+        else if (i % 2 == 0) out.insert(out.end(), {indices[i - 2], indices[i - 1], indices[i]});
+        else out.insert(out.end(), {indices[i - 1], indices[i - 2], indices[i]});
+    }
+    return out;
+}
+
 /// The animation \p wanted names (its name, else its index; empty: the first; "none": none), or -1
 int chooseClip(const std::string& path, const tinygltf::Model& model, const std::string& wanted) {
     if (wanted == "none" || (wanted.empty() && model.animations.empty())) return -1;
@@ -595,7 +689,7 @@ int chooseClip(const std::string& path, const tinygltf::Model& model, const std:
 }  // namespace
 
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex, const ClipPlacement& clip,
-                                   std::vector<ClipInfo>* clips) {
+                                   std::vector<ClipInfo>* clips, std::vector<std::string>* warnings) {
     requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
@@ -616,7 +710,9 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         fail(path, std::string("cannot be read as glTF: ") + e.what());
     }
     if (files.error) throw *files.error;  // a buffer or image outside the model's folder, missing or unreadable
-    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
+    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : shortMessage(err.substr(0, err.find('\n'))));
+    checkVersionAndExtensions(path, model, warnings);
+    const std::vector<char> inScene = nodesInScene(path, model);
 
     std::vector<ObjectDesc> objects;
     std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects
@@ -627,8 +723,10 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         std::size_t primitive;
     };
     std::vector<DeformingPart> deforming;  // primitives with morph targets or a skin
-    // Nodes in order; parents resolved after
+    std::vector<int> skippedModes;  // primitive modes that are not surfaces, warned about once
+    // Nodes of the scene in order; parents resolved after
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        if (!inScene[n]) continue;
         const tinygltf::Node& node = model.nodes[n];
         ObjectDesc o;
         o.name = prefix + "/" + (node.name.empty() ? "node" + std::to_string(n) : node.name);
@@ -652,7 +750,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             o.orientation = QuatChannel(r);
             o.scale = Vec3Channel(s);
         } catch (const anim::ChannelError& e) {
-            fail(path, "node " + std::to_string(n) + ": " + e.what());
+            fail(path, "nodes[" + std::to_string(n) + "]." + (node.matrix.size() == 16 ? "matrix" : node.rotation.size() == 4 ? "rotation" : "scale") + ": " + e.what());
         }
         objectOfNode[int(n)] = firstIndex + int(objects.size());
         objects.push_back(o);
@@ -663,22 +761,28 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         auto& built = meshCache[node.mesh];
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const tinygltf::Primitive& prim = mesh.primitives[p];
-            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines are not surfaces
+            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP && prim.mode != TINYGLTF_MODE_TRIANGLE_FAN &&
+                prim.mode != -1) {
+                // Points and lines are not surfaces
+                if (std::find(skippedModes.begin(), skippedModes.end(), prim.mode) == skippedModes.end()) skippedModes.push_back(prim.mode);
+                continue;
+            }
             if (built.size() <= p) {
                 auto data = std::make_shared<MeshData>();
                 const auto position = prim.attributes.find("POSITION");
                 if (position == prim.attributes.end()) fail(path, "mesh " + std::to_string(node.mesh) + " has a primitive without positions");
-                const std::vector<float> xyz = readFloats(path, model, position->second, 3);
+                const std::vector<float> xyz = readVertexAttribute(path, model, position->second, 3);
                 for (std::size_t i = 0; i < xyz.size(); i += 3) data->positions.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
                 const auto normal = prim.attributes.find("NORMAL");
                 if (normal != prim.attributes.end()) {
-                    const std::vector<float> n3 = readFloats(path, model, normal->second, 3);
+                    const std::vector<float> n3 = readVertexAttribute(path, model, normal->second, 3);
                     for (std::size_t i = 0; i < n3.size(); i += 3) data->normals.push_back(glm::normalize(glm::vec3(n3[i], n3[i + 1], n3[i + 2])));
                     if (data->normals.size() != data->positions.size()) fail(path, "a primitive's normals and positions differ in count");
                 }
                 readAttributes(path, model, prim, *data);
                 if (prim.indices >= 0) data->indices = readIndices(path, model, prim.indices);
                 else for (unsigned i = 0; i < data->positions.size(); ++i) data->indices.push_back(i);
+                data->indices = triangleList(data->indices, prim.mode);
                 for (unsigned i : data->indices)
                     if (i >= data->positions.size()) fail(path, "mesh " + std::to_string(node.mesh) + ": index " + std::to_string(i) + " is out of range");
                 if (data->indices.size() % 3) fail(path, "mesh " + std::to_string(node.mesh) + ": the index count is not a multiple of 3");
@@ -700,12 +804,16 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             objects.push_back(part);
         }
     }
+    if (!skippedModes.empty() && warnings) {
+        std::string names;
+        for (int mode : skippedModes) names += (names.empty() ? "" : ", ") + modeName(mode);
+        warnings->push_back(path + ": primitives of mode " + names + " are not surfaces and were not imported");
+    }
     for (std::size_t n = 0; n < model.nodes.size(); ++n)
-        for (int child : model.nodes[n].children) {
-            if (child < 0 || std::size_t(child) >= model.nodes.size()) fail(path, "node " + std::to_string(n) + " names child " + std::to_string(child) + ", which does not exist");
-            objects[std::size_t(objectOfNode[child] - firstIndex)].parent = objectOfNode[int(n)];
-        }
+        if (inScene[n])
+            for (int child : model.nodes[n].children) objects[std::size_t(objectOfNode[child] - firstIndex)].parent = objectOfNode[int(n)];
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        if (!inScene[n]) continue;
         ObjectDesc& o = objects[std::size_t(objectOfNode[int(n)] - firstIndex)];
         if (o.parent < 0) o.parent = parentIndex;
     }
@@ -729,7 +837,9 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         const tinygltf::Animation& animation = model.animations[a];
         for (const tinygltf::AnimationChannel& channel : animation.channels) {
             if (channel.sampler < 0 || std::size_t(channel.sampler) >= animation.samplers.size()) fail(path, "an animation channel names a sampler that does not exist");
-            if (!objectOfNode.count(channel.target_node)) fail(path, "an animation channel targets a node that does not exist");
+            if (channel.target_node < 0 || std::size_t(channel.target_node) >= model.nodes.size())
+                fail(path, "animations[" + std::to_string(a) + "]: a channel targets node " + std::to_string(channel.target_node) + ", which does not exist");
+            if (!inScene[std::size_t(channel.target_node)]) continue;  // a node of another scene
             ObjectDesc& o = objects[std::size_t(objectOfNode[channel.target_node] - firstIndex)];
             const tinygltf::AnimationSampler& sampler = animation.samplers[std::size_t(channel.sampler)];
             if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler, timing);

@@ -506,7 +506,7 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 std::vector<ObjectDesc> imported;
                 try {
                     imported = importGltf(file, scene.objects.back().name, importRoot, importRoot + 1, scene.objects.back().clip,
-                                          &scene.objects.back().clips);
+                                          &scene.objects.back().clips, &scene.warnings);
                 } catch (const Error& e) {
                     // Where in the scene the file was named, then what is wrong with it (its kind kept)
                     std::ostringstream out;

@@ -20,8 +20,12 @@ namespace keyray::scene {
 /// weights are animated by the nodes' "weights" channels (else the node's or the mesh's weights). Throws keyray::Error.
 /// Only one animation plays: \p clip's (by name or index; the first by default, as viewers do; "none":
 /// none), placed in the scene's timeline by its offset, speed and loop. \p clips, when given, receives
-/// every animation of the file with its length.
+/// every animation of the file with its length. Only the nodes of the file's `scene` (else its first,
+/// else every root) are imported; triangle strips and fans become triangles, points and lines are left
+/// out with one warning. asset.version must be 2.x; an unsupported extension in extensionsRequired is an
+/// error, one only used a warning. Warnings (one line each) go to \p warnings when given.
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex,
-                                   const ClipPlacement& clip = {}, std::vector<ClipInfo>* clips = nullptr);
+                                   const ClipPlacement& clip = {}, std::vector<ClipInfo>* clips = nullptr,
+                                   std::vector<std::string>* warnings = nullptr);
 
 }  // namespace keyray::scene

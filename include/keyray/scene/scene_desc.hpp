@@ -187,6 +187,8 @@ struct SceneDesc {
     std::vector<MaterialDesc> materials;  ///< the named materials (objects hold copies)
     std::vector<LightDesc> lights;
     std::vector<ObjectDesc> objects;
+    /// Load-time warnings, one line each (parts of a model file not imported), for the commands to print.
+    std::vector<std::string> warnings;
 
     int findObject(const std::string& name) const;
 };
