@@ -583,6 +583,101 @@ tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
     return callbacks;
 }
 
+/// Finds what tinygltf lets pass silently: a node's `translation`, `rotation`, `scale`, `matrix` or `weights`
+/// with an element that is not a number (`["NaN", 0, 0]` is read as no translation at all). A small scan of
+/// the JSON text, which tinygltf has already parsed (so it is well formed).
+class NodeNumberScan {
+public:
+    NodeNumberScan(const std::string& path, const std::string& json) : path_(path), json_(json) {}
+
+    void run() {
+        space();
+        if (peek() != '{') return;
+        object([&](const std::string& key) {
+            if (key != "nodes" || peek() != '[') return skip();
+            array([&](std::size_t n) {
+                if (peek() != '{') return skip();
+                object([&](const std::string& property) {
+                    const bool numeric = property == "translation" || property == "rotation" || property == "scale" || property == "matrix" ||
+                                         property == "weights";
+                    if (!numeric || peek() != '[') return skip();
+                    array([&](std::size_t e) {
+                        const std::size_t start = i_;
+                        const bool number = peek() == '-' || (peek() >= '0' && peek() <= '9');
+                        skip();
+                        if (!number)
+                            fail(path_, "nodes[" + std::to_string(n) + "]." + property + "[" + std::to_string(e) + "]: expected a number, got " +
+                                            json_.substr(start, std::min<std::size_t>(i_ - start, 40)));
+                    });
+                });
+            });
+        });
+    }
+
+private:
+    char peek() const { return i_ < json_.size() ? json_[i_] : '\0'; }
+    void space() {
+        while (i_ < json_.size() && (json_[i_] == ' ' || json_[i_] == '\n' || json_[i_] == '\r' || json_[i_] == '\t')) ++i_;
+    }
+    std::string string() {
+        std::string out;
+        for (++i_; i_ < json_.size() && json_[i_] != '"'; ++i_) {
+            if (json_[i_] == '\\') ++i_;
+            else out += json_[i_];
+        }
+        ++i_;
+        return out;
+    }
+    template <typename F>
+    void object(F&& member) {
+        ++i_;
+        for (space(); i_ < json_.size() && peek() != '}'; space()) {
+            if (peek() == ',') { ++i_; space(); }
+            if (peek() != '"') return;
+            const std::string key = string();
+            space();
+            ++i_;  // ':'
+            space();
+            member(key);
+        }
+        ++i_;
+        space();
+    }
+    template <typename F>
+    void array(F&& element) {
+        ++i_;
+        std::size_t index = 0;
+        for (space(); i_ < json_.size() && peek() != ']'; space()) {
+            if (peek() == ',') { ++i_; space(); }
+            element(index++);
+        }
+        ++i_;
+        space();
+    }
+    void skip() {
+        const char c = peek();
+        if (c == '{') return object([&](const std::string&) { skip(); });
+        if (c == '[') return array([&](std::size_t) { skip(); });
+        if (c == '"') { string(); space(); return; }
+        while (i_ < json_.size() && json_[i_] != ',' && json_[i_] != '}' && json_[i_] != ']') ++i_;
+    }
+
+    const std::string& path_;
+    const std::string& json_;
+    std::size_t i_ = 0;
+};
+
+/// The JSON text of a .gltf, or of a .glb's first chunk
+std::string jsonText(const std::string& path, bool binary) {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!binary) return bytes;
+    if (bytes.size() < 20) return {};
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return bytes.substr(20, std::min<std::size_t>(length, bytes.size() - 20));
+}
+
 /// A message of tinygltf's, at most 200 characters (a broken data: URI is quoted whole otherwise)
 std::string shortMessage(const std::string& message) {
     return message.size() <= 200 ? message : message.substr(0, 120) + "... (" + std::to_string(message.size()) + " characters)";
@@ -712,6 +807,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
     if (files.error) throw *files.error;  // a buffer or image outside the model's folder, missing or unreadable
     if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : shortMessage(err.substr(0, err.find('\n'))));
     checkVersionAndExtensions(path, model, warnings);
+    NodeNumberScan(path, jsonText(path, binary)).run();
     const std::vector<char> inScene = nodesInScene(path, model);
 
     std::vector<ObjectDesc> objects;

@@ -102,6 +102,8 @@ TEST_F(GltfFile, BadNodesAreLocatedInTheFile) {
     EXPECT_EQ(error(R"({"asset": {"version": "2.0"}, "nodes": [{"children": [1]}, {"children": [0]}]})"), "nodes[0]: its parents form a cycle");
     EXPECT_EQ(error(R"({"asset": {"version": "2.0"}, "nodes": [{"children": [2]}, {"children": [2]}, {}]})"),
               "nodes[1].children[0]: node 2 already has a parent (node 0)");
+    EXPECT_EQ(error(R"({"asset": {"version": "2.0"}, "nodes": [{"name": "a", "extras": {"x": [1, {"y": "z"}]}}, {"translation": ["NaN", 0, 0]}]})"),
+              "nodes[1].translation[0]: expected a number, got \"NaN\"");
     EXPECT_EQ(error(R"({"asset": {"version": "2.0"}, "nodes": [{}, {"rotation": [0, 0, 0, 0]}]})"),
               "nodes[1].rotation: key 0: quaternion is zero or not finite");
 }
