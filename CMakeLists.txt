@@ -161,6 +161,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
     tests/scene/test_gltf_deform.cpp
+    tests/scene/test_gltf_strict.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp
@@ -190,7 +191,7 @@ if(KEYRAY_BUILD_TESTS)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
   foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured
-      motion_transform motion_camera dof motion_deform)
+      motion_transform motion_camera dof motion_deform skinned morph)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)
   endforeach()

@@ -113,11 +113,19 @@ Command addValidate(CLI::App& app) {
                 const scene::SceneDesc scene = scene::loadScene(o->scene);
                 const auto channels = scene::listChannels(scene);
                 printSummary(scene, channels, out);
+                for (const scene::ObjectDesc& object : scene.objects) {
+                    // A model's animation clips, with their lengths, and the one that plays
+                    if (object.clips.empty()) continue;
+                    out << "clips of " << escapeControl(object.name) << ":\n";
+                    for (const scene::ClipInfo& clip : object.clips)
+                        out << "  " << escapeControl(clip.name) << "  " << formatNumber(clip.length) << " s" << (clip.playing ? "  (playing)" : "") << "\n";
+                }
                 if (o->channels)
                     for (const auto& c : channels) out << "  " << c.name << (c.animated && !c.keyTimes.empty() ? "  (animated)" : "") << "\n";
                 // Valid, but a frame would show the inside of an object or one surface filling the view
                 for (const auto& problem : scene::checkCameraClearance(scene)) err << "keyray: warning: " << problem.message() << "\n";
                 for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
+                for (const auto& warning : scene.warnings) err << "keyray: warning: " << escapeControl(warning) << "\n";
                 return int(kExitOk);
             }};
 }

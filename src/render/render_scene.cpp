@@ -422,8 +422,8 @@ UpdateStats RenderScene::updateInstances(const scene::FrameSnapshot& frame, cons
             ++stats.changed;
         }
     }
-    stats.updateSeconds = secondsSince(start);
     updateDeformed(frame, stats, shutter);
+    stats.updateSeconds = secondsSince(start);  // deformed vertices and refits included
     const auto commit = std::chrono::steady_clock::now();
     rtcCommitScene(top_);
     stats.commitSeconds = secondsSince(commit);

@@ -124,6 +124,13 @@ std::vector<float> readFloats(const std::string& path, const tinygltf::Model& m,
     return readAccessor(path, m, index, components, Numbers::Normalized);
 }
 
+/// A vertex attribute (POSITION, NORMAL, TANGENT, TEXCOORD_n): floats or normalised integers, and with
+/// KHR_mesh_quantization plain integers too (a node's transform then scales them, as the extension says)
+std::vector<float> readVertexAttribute(const std::string& path, const tinygltf::Model& m, int index, int components) {
+    const bool quantized = std::find(m.extensionsUsed.begin(), m.extensionsUsed.end(), "KHR_mesh_quantization") != m.extensionsUsed.end();
+    return readAccessor(path, m, index, components, quantized ? Numbers::Integers : Numbers::Normalized);
+}
+
 /// The vertex attributes of a primitive beside its positions: TEXCOORD_0 and _1, TANGENT, COLOR_0.
 void readAttributes(const std::string& path, const tinygltf::Model& model, const tinygltf::Primitive& prim, MeshData& data) {
     const std::size_t count = data.positions.size();
@@ -137,12 +144,12 @@ void readAttributes(const std::string& path, const tinygltf::Model& model, const
     for (int set = 0; set < 2; ++set) {
         const int index = attribute(set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
         if (index < 0) continue;
-        const std::vector<float> uv = readFloats(path, model, index, 2);
+        const std::vector<float> uv = readVertexAttribute(path, model, index, 2);
         for (std::size_t i = 0; i < uv.size(); i += 2) data.attributes.uv[set].emplace_back(uv[i], uv[i + 1]);
         check(data.attributes.uv[set].size(), set == 0 ? "TEXCOORD_0" : "TEXCOORD_1");
     }
     if (const int index = attribute("TANGENT"); index >= 0) {
-        const std::vector<float> t = readFloats(path, model, index, 4);
+        const std::vector<float> t = readVertexAttribute(path, model, index, 4);
         for (std::size_t i = 0; i < t.size(); i += 4) {
             const glm::vec3 xyz(t[i], t[i + 1], t[i + 2]);
             const float length = glm::length(xyz);
@@ -317,9 +324,44 @@ anim::Interpolation interpolationOf(const std::string& path, const std::string& 
     fail(path, "unknown animation interpolation '" + name + "'");
 }
 
+/// Where the playing clip sits in the scene's timeline (ClipPlacement, with the clip's length)
+struct ClipTiming {
+    double offset = 0, speed = 1, length = 0;
+    bool loop = false;
+    anim::ChannelOptions options(anim::Interpolation kind) const {
+        return {kind, anim::Extrapolation::Hold, loop ? anim::Extrapolation::Cycle : anim::Extrapolation::Hold};
+    }
+};
+
+/// Moves a channel's keys into the scene's timeline: t -> offset + t / speed, slopes x speed. A looping
+/// channel is first held from time 0 and up to the clip's end (step keys), so that every channel of the
+/// clip repeats with the clip's period, not its own.
+template <typename K>
+void placeKeys(std::vector<K>& keys, const ClipTiming& timing) {
+    if (timing.loop && !keys.empty()) {
+        if (keys.front().time > 0) {
+            K first = keys.front();
+            first.time = 0;
+            first.interpolation = anim::Interpolation::Step;
+            keys.insert(keys.begin(), first);
+        }
+        if (keys.back().time < timing.length) {
+            keys.back().interpolation = anim::Interpolation::Step;
+            K last = keys.back();
+            last.time = timing.length;
+            keys.push_back(last);
+        }
+    }
+    for (K& key : keys) {
+        key.time = timing.offset + key.time / timing.speed;
+        if (key.inTangent) *key.inTangent *= timing.speed;
+        if (key.outTangent) *key.outTangent *= timing.speed;
+    }
+}
+
 /// A vec3 channel from a sampler: CUBICSPLINE outputs are (in-tangent, value, out-tangent) triples, the
 /// tangents per second, which keyray's Hermite keys take as they are (it scales them by the segment)
-Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 3);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -339,7 +381,8 @@ Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const
         keys.push_back(key);
     }
     try {
-        return Vec3Channel(keys, {kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        placeKeys(keys, timing);
+        return Vec3Channel(keys, timing.options(kind));
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }
@@ -347,7 +390,8 @@ Vec3Channel vec3Channel(const std::string& path, const tinygltf::Model& m, const
 
 /// The morph weight channels of a sampler: one scalar channel per target (\p targets values per key,
 /// CUBICSPLINE as (in-tangents, values, out-tangents) blocks of \p targets)
-std::vector<ScalarChannel> weightChannels(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, std::size_t targets) {
+std::vector<ScalarChannel> weightChannels(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, std::size_t targets,
+                                          const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 1);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -367,7 +411,8 @@ std::vector<ScalarChannel> weightChannels(const std::string& path, const tinyglt
             keys.push_back(key);
         }
         try {
-            channels.emplace_back(keys, anim::ChannelOptions{kind, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+            placeKeys(keys, timing);
+            channels.emplace_back(keys, timing.options(kind));
         } catch (const anim::ChannelError& e) {
             fail(path, std::string("animation: ") + e.what());
         }
@@ -375,7 +420,7 @@ std::vector<ScalarChannel> weightChannels(const std::string& path, const tinyglt
     return channels;
 }
 
-QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s) {
+QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const tinygltf::AnimationSampler& s, const ClipTiming& timing) {
     const std::vector<float> times = readFloats(path, m, s.input, 1), values = readFloats(path, m, s.output, 4);
     const anim::Interpolation kind = interpolationOf(path, s.interpolation);
     const std::size_t per = kind == anim::Interpolation::Hermite ? 3 : 1;
@@ -383,23 +428,18 @@ QuatChannel quatChannel(const std::string& path, const tinygltf::Model& m, const
     auto q = [&](std::size_t i) { return glm::dquat(values[4 * i + 3], values[4 * i], values[4 * i + 1], values[4 * i + 2]); };  // x y z w
     std::vector<anim::QuatKey> keys;
     for (std::size_t k = 0; k < times.size(); ++k) {
-        if (per == 1) {
-            keys.push_back({times[k], q(k), kind});
-            continue;
+        anim::QuatKey key;
+        key.time = times[k];
+        key.value = q(per * k + per / 2);
+        if (per == 3) {  // the spec's cubic Hermite of the components, normalised: exact in the channel
+            key.inTangent = q(3 * k);
+            key.outTangent = q(3 * k + 2);
         }
-        // The spec's cubic Hermite of the components, normalised, sampled for slerp
-        keys.push_back({times[k], q(3 * k + 1), anim::Interpolation::Linear});
-        if (k + 1 == times.size()) break;
-        const double h = times[k + 1] - times[k];
-        const glm::dquat p0 = q(3 * k + 1), b0 = q(3 * k + 2), a1 = q(3 * (k + 1)), p1 = q(3 * (k + 1) + 1);
-        for (int sub = 1; sub < 16; ++sub) {
-            const double u = sub / 16.0, u2 = u * u, u3 = u2 * u;
-            const glm::dquat v = (2 * u3 - 3 * u2 + 1) * p0 + (u3 - 2 * u2 + u) * h * b0 + (-2 * u3 + 3 * u2) * p1 + (u3 - u2) * h * a1;
-            keys.push_back({times[k] + u * h, glm::normalize(v), anim::Interpolation::Linear});
-        }
+        keys.push_back(key);
     }
     try {
-        return QuatChannel(keys, {anim::Interpolation::Linear, anim::Extrapolation::Hold, anim::Extrapolation::Hold});
+        placeKeys(keys, timing);
+        return QuatChannel(keys, timing.options(kind));
     } catch (const anim::ChannelError& e) {
         fail(path, std::string("animation: ") + e.what());
     }
@@ -543,9 +583,208 @@ tinygltf::FsCallbacks containedFileSystem(ContainedFiles& files) {
     return callbacks;
 }
 
+/// Finds what tinygltf lets pass silently: a node's `translation`, `rotation`, `scale`, `matrix` or `weights`
+/// with an element that is not a number (`["NaN", 0, 0]` is read as no translation at all). A small scan of
+/// the JSON text, which tinygltf has already parsed (so it is well formed).
+class NodeNumberScan {
+public:
+    NodeNumberScan(const std::string& path, const std::string& json) : path_(path), json_(json) {}
+
+    void run() {
+        space();
+        if (peek() != '{') return;
+        object([&](const std::string& key) {
+            if (key != "nodes" || peek() != '[') return skip();
+            array([&](std::size_t n) {
+                if (peek() != '{') return skip();
+                object([&](const std::string& property) {
+                    const bool numeric = property == "translation" || property == "rotation" || property == "scale" || property == "matrix" ||
+                                         property == "weights";
+                    if (!numeric || peek() != '[') return skip();
+                    array([&](std::size_t e) {
+                        const std::size_t start = i_;
+                        const bool number = peek() == '-' || (peek() >= '0' && peek() <= '9');
+                        skip();
+                        if (!number)
+                            fail(path_, "nodes[" + std::to_string(n) + "]." + property + "[" + std::to_string(e) + "]: expected a number, got " +
+                                            json_.substr(start, std::min<std::size_t>(i_ - start, 40)));
+                    });
+                });
+            });
+        });
+    }
+
+private:
+    char peek() const { return i_ < json_.size() ? json_[i_] : '\0'; }
+    void space() {
+        while (i_ < json_.size() && (json_[i_] == ' ' || json_[i_] == '\n' || json_[i_] == '\r' || json_[i_] == '\t')) ++i_;
+    }
+    std::string string() {
+        std::string out;
+        for (++i_; i_ < json_.size() && json_[i_] != '"'; ++i_) {
+            if (json_[i_] == '\\') ++i_;
+            else out += json_[i_];
+        }
+        ++i_;
+        return out;
+    }
+    template <typename F>
+    void object(F&& member) {
+        ++i_;
+        for (space(); i_ < json_.size() && peek() != '}'; space()) {
+            if (peek() == ',') { ++i_; space(); }
+            if (peek() != '"') return;
+            const std::string key = string();
+            space();
+            ++i_;  // ':'
+            space();
+            member(key);
+        }
+        ++i_;
+        space();
+    }
+    template <typename F>
+    void array(F&& element) {
+        ++i_;
+        std::size_t index = 0;
+        for (space(); i_ < json_.size() && peek() != ']'; space()) {
+            if (peek() == ',') { ++i_; space(); }
+            element(index++);
+        }
+        ++i_;
+        space();
+    }
+    void skip() {
+        const char c = peek();
+        if (c == '{') return object([&](const std::string&) { skip(); });
+        if (c == '[') return array([&](std::size_t) { skip(); });
+        if (c == '"') { string(); space(); return; }
+        while (i_ < json_.size() && json_[i_] != ',' && json_[i_] != '}' && json_[i_] != ']') ++i_;
+    }
+
+    const std::string& path_;
+    const std::string& json_;
+    std::size_t i_ = 0;
+};
+
+/// The JSON text of a .gltf, or of a .glb's first chunk
+std::string jsonText(const std::string& path, bool binary) {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!binary) return bytes;
+    if (bytes.size() < 20) return {};
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return bytes.substr(20, std::min<std::size_t>(length, bytes.size() - 20));
+}
+
+/// A message of tinygltf's, at most 200 characters (a broken data: URI is quoted whole otherwise)
+std::string shortMessage(const std::string& message) {
+    return message.size() <= 200 ? message : message.substr(0, 120) + "... (" + std::to_string(message.size()) + " characters)";
+}
+
+/// The extensions keyray reads (the others are ignored, with one warning each, or refused when required)
+const std::vector<std::string>& supportedExtensions() {
+    static const std::vector<std::string> names{"KHR_materials_emissive_strength", "KHR_materials_transmission", "KHR_materials_ior",
+                                                "KHR_texture_transform", "KHR_mesh_quantization"};
+    return names;
+}
+
+/// asset.version must be 2.x; an unsupported required extension is an error, an unsupported used one a warning
+void checkVersionAndExtensions(const std::string& path, const tinygltf::Model& model, std::vector<std::string>* warnings) {
+    const std::string& version = model.asset.version;
+    if (version.size() < 2 || version[0] != '2' || version[1] != '.') fail(path, "asset.version: '" + shortMessage(version) + "' (keyray reads glTF 2.x)");
+    auto supported = [](const std::string& name) {
+        return std::find(supportedExtensions().begin(), supportedExtensions().end(), name) != supportedExtensions().end();
+    };
+    for (std::size_t i = 0; i < model.extensionsRequired.size(); ++i)
+        if (!supported(model.extensionsRequired[i]))
+            fail(path, "extensionsRequired[" + std::to_string(i) + "]: '" + shortMessage(model.extensionsRequired[i]) + "' is not supported");
+    if (warnings)
+        for (const std::string& name : model.extensionsUsed)
+            if (!supported(name)) warnings->push_back(path + ": extension '" + shortMessage(name) + "' is not supported and is ignored");
+}
+
+/// The nodes to import: those under the file's `scene` (else its first scene; with no scenes, under every
+/// root). A node with two parents, or a cycle, is an error naming the node.
+std::vector<char> nodesInScene(const std::string& path, const tinygltf::Model& model) {
+    const std::size_t count = model.nodes.size();
+    std::vector<int> parents(count, -1);
+    for (std::size_t n = 0; n < count; ++n)
+        for (std::size_t c = 0; c < model.nodes[n].children.size(); ++c) {
+            const int child = model.nodes[n].children[c];
+            const std::string where = "nodes[" + std::to_string(n) + "].children[" + std::to_string(c) + "]";
+            if (child < 0 || std::size_t(child) >= count) fail(path, where + ": node " + std::to_string(child) + " does not exist");
+            if (parents[std::size_t(child)] >= 0) fail(path, where + ": node " + std::to_string(child) + " already has a parent (node " + std::to_string(parents[std::size_t(child)]) + ")");
+            parents[std::size_t(child)] = int(n);
+        }
+    // Every node reaches a root unless it is on a cycle (each node has at most one parent now)
+    for (std::size_t n = 0; n < count; ++n) {
+        std::size_t steps = 0;
+        for (int p = parents[n]; p >= 0; p = parents[std::size_t(p)])
+            if (++steps > count) fail(path, "nodes[" + std::to_string(n) + "]: its parents form a cycle");
+    }
+    std::vector<int> roots;
+    if (!model.scenes.empty()) {
+        const int chosen = model.defaultScene >= 0 ? model.defaultScene : 0;
+        if (std::size_t(chosen) >= model.scenes.size()) fail(path, "scene: scene " + std::to_string(chosen) + " does not exist");
+        roots = model.scenes[std::size_t(chosen)].nodes;
+        for (std::size_t r = 0; r < roots.size(); ++r)
+            if (roots[r] < 0 || std::size_t(roots[r]) >= count || parents[std::size_t(roots[r])] >= 0)
+                fail(path, "scenes[" + std::to_string(chosen) + "].nodes[" + std::to_string(r) + "]: node " + std::to_string(roots[r]) + " is not a root node");
+    } else {
+        for (std::size_t n = 0; n < count; ++n)
+            if (parents[n] < 0) roots.push_back(int(n));
+    }
+    std::vector<char> in(count, 0);
+    std::vector<int> stack(roots);
+    while (!stack.empty()) {
+        const int n = stack.back();
+        stack.pop_back();
+        in[std::size_t(n)] = 1;
+        for (int child : model.nodes[std::size_t(n)].children) stack.push_back(child);
+    }
+    return in;
+}
+
+/// A primitive mode's name, for the warning about modes that are not imported
+std::string modeName(int mode) {
+    static const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    return mode >= 0 && mode < 4 ? names[mode] : std::to_string(mode);
+}
+
+/// Triangle strips and fans as a triangle list (a strip's odd triangles turned to keep the winding)
+std::vector<unsigned> triangleList(const std::vector<unsigned>& indices, int mode) {
+    if (mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) return indices;
+    std::vector<unsigned> out;
+    for (std::size_t i = 2; i < indices.size(); ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_FAN) out.insert(out.end(), {indices[0], indices[i - 1], indices[i]});
+        else if (i % 2 == 0) out.insert(out.end(), {indices[i - 2], indices[i - 1], indices[i]});
+        else out.insert(out.end(), {indices[i - 1], indices[i - 2], indices[i]});
+    }
+    return out;
+}
+
+/// The animation \p wanted names (its name, else its index; empty: the first; "none": none), or -1
+int chooseClip(const std::string& path, const tinygltf::Model& model, const std::string& wanted) {
+    if (wanted == "none" || (wanted.empty() && model.animations.empty())) return -1;
+    if (wanted.empty()) return 0;
+    for (std::size_t a = 0; a < model.animations.size(); ++a)
+        if (model.animations[a].name == wanted) return int(a);
+    if (!wanted.empty() && wanted.size() < 9 && std::all_of(wanted.begin(), wanted.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        const int index = std::stoi(wanted);
+        if (std::size_t(index) < model.animations.size()) return index;
+    }
+    std::string names;
+    for (std::size_t a = 0; a < model.animations.size(); ++a)
+        names += (a ? ", " : "") + (model.animations[a].name.empty() ? std::to_string(a) : "'" + model.animations[a].name + "'");
+    fail(path, "no animation '" + wanted + "' (" + (names.empty() ? "the file has none" : "it has " + names) + ")");
+}
+
 }  // namespace
 
-std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex) {
+std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex, const ClipPlacement& clip,
+                                   std::vector<ClipInfo>* clips, std::vector<std::string>* warnings) {
     requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
@@ -566,7 +805,10 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         fail(path, std::string("cannot be read as glTF: ") + e.what());
     }
     if (files.error) throw *files.error;  // a buffer or image outside the model's folder, missing or unreadable
-    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : err.substr(0, err.find('\n')));
+    if (!loaded) fail(path, err.empty() ? "cannot be read as glTF" : shortMessage(err.substr(0, err.find('\n'))));
+    checkVersionAndExtensions(path, model, warnings);
+    NodeNumberScan(path, jsonText(path, binary)).run();
+    const std::vector<char> inScene = nodesInScene(path, model);
 
     std::vector<ObjectDesc> objects;
     std::map<int, int> objectOfNode;  // glTF node -> index into the scene's objects
@@ -577,8 +819,10 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         std::size_t primitive;
     };
     std::vector<DeformingPart> deforming;  // primitives with morph targets or a skin
-    // Nodes in order; parents resolved after
+    std::vector<int> skippedModes;  // primitive modes that are not surfaces, warned about once
+    // Nodes of the scene in order; parents resolved after
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        if (!inScene[n]) continue;
         const tinygltf::Node& node = model.nodes[n];
         ObjectDesc o;
         o.name = prefix + "/" + (node.name.empty() ? "node" + std::to_string(n) : node.name);
@@ -602,7 +846,7 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             o.orientation = QuatChannel(r);
             o.scale = Vec3Channel(s);
         } catch (const anim::ChannelError& e) {
-            fail(path, "node " + std::to_string(n) + ": " + e.what());
+            fail(path, "nodes[" + std::to_string(n) + "]." + (node.matrix.size() == 16 ? "matrix" : node.rotation.size() == 4 ? "rotation" : "scale") + ": " + e.what());
         }
         objectOfNode[int(n)] = firstIndex + int(objects.size());
         objects.push_back(o);
@@ -613,22 +857,28 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         auto& built = meshCache[node.mesh];
         for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
             const tinygltf::Primitive& prim = mesh.primitives[p];
-            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) continue;  // points and lines are not surfaces
+            if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP && prim.mode != TINYGLTF_MODE_TRIANGLE_FAN &&
+                prim.mode != -1) {
+                // Points and lines are not surfaces
+                if (std::find(skippedModes.begin(), skippedModes.end(), prim.mode) == skippedModes.end()) skippedModes.push_back(prim.mode);
+                continue;
+            }
             if (built.size() <= p) {
                 auto data = std::make_shared<MeshData>();
                 const auto position = prim.attributes.find("POSITION");
                 if (position == prim.attributes.end()) fail(path, "mesh " + std::to_string(node.mesh) + " has a primitive without positions");
-                const std::vector<float> xyz = readFloats(path, model, position->second, 3);
+                const std::vector<float> xyz = readVertexAttribute(path, model, position->second, 3);
                 for (std::size_t i = 0; i < xyz.size(); i += 3) data->positions.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
                 const auto normal = prim.attributes.find("NORMAL");
                 if (normal != prim.attributes.end()) {
-                    const std::vector<float> n3 = readFloats(path, model, normal->second, 3);
+                    const std::vector<float> n3 = readVertexAttribute(path, model, normal->second, 3);
                     for (std::size_t i = 0; i < n3.size(); i += 3) data->normals.push_back(glm::normalize(glm::vec3(n3[i], n3[i + 1], n3[i + 2])));
                     if (data->normals.size() != data->positions.size()) fail(path, "a primitive's normals and positions differ in count");
                 }
                 readAttributes(path, model, prim, *data);
                 if (prim.indices >= 0) data->indices = readIndices(path, model, prim.indices);
                 else for (unsigned i = 0; i < data->positions.size(); ++i) data->indices.push_back(i);
+                data->indices = triangleList(data->indices, prim.mode);
                 for (unsigned i : data->indices)
                     if (i >= data->positions.size()) fail(path, "mesh " + std::to_string(node.mesh) + ": index " + std::to_string(i) + " is out of range");
                 if (data->indices.size() % 3) fail(path, "mesh " + std::to_string(node.mesh) + ": the index count is not a multiple of 3");
@@ -650,35 +900,57 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
             objects.push_back(part);
         }
     }
+    if (!skippedModes.empty() && warnings) {
+        std::string names;
+        for (int mode : skippedModes) names += (names.empty() ? "" : ", ") + modeName(mode);
+        warnings->push_back(path + ": primitives of mode " + names + " are not surfaces and were not imported");
+    }
     for (std::size_t n = 0; n < model.nodes.size(); ++n)
-        for (int child : model.nodes[n].children) {
-            if (child < 0 || std::size_t(child) >= model.nodes.size()) fail(path, "node " + std::to_string(n) + " names child " + std::to_string(child) + ", which does not exist");
-            objects[std::size_t(objectOfNode[child] - firstIndex)].parent = objectOfNode[int(n)];
-        }
+        if (inScene[n])
+            for (int child : model.nodes[n].children) objects[std::size_t(objectOfNode[child] - firstIndex)].parent = objectOfNode[int(n)];
     for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        if (!inScene[n]) continue;
         ObjectDesc& o = objects[std::size_t(objectOfNode[int(n)] - firstIndex)];
         if (o.parent < 0) o.parent = parentIndex;
     }
     std::map<int, std::vector<ScalarChannel>> nodeWeights;  // animated morph weights by node
-    // Animations: every channel of every animation, on its node's object
-    for (const tinygltf::Animation& animation : model.animations)
+    // The clips and their lengths; only the chosen one plays, each of its channels on its node's object
+    std::vector<ClipInfo> infos;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        ClipInfo info;
+        info.name = model.animations[a].name.empty() ? "animation " + std::to_string(a) : model.animations[a].name;
+        for (const tinygltf::AnimationSampler& sampler : model.animations[a].samplers)
+            for (float t : readFloats(path, model, sampler.input, 1)) info.length = std::max(info.length, double(t));
+        infos.push_back(info);
+    }
+    const int playing = chooseClip(path, model, clip.animation);
+    if (playing >= 0) infos[std::size_t(playing)].playing = true;
+    if (!(clip.speed > 0) || !std::isfinite(clip.speed) || !std::isfinite(clip.offset)) fail(path, "a clip's speed must be above 0 and its offset finite");
+    const ClipTiming timing{clip.offset, clip.speed, playing >= 0 ? infos[std::size_t(playing)].length : 0, clip.loop};
+    if (clips) *clips = infos;
+    for (std::size_t a = 0; a < model.animations.size(); ++a) {
+        if (int(a) != playing) continue;
+        const tinygltf::Animation& animation = model.animations[a];
         for (const tinygltf::AnimationChannel& channel : animation.channels) {
             if (channel.sampler < 0 || std::size_t(channel.sampler) >= animation.samplers.size()) fail(path, "an animation channel names a sampler that does not exist");
-            if (!objectOfNode.count(channel.target_node)) fail(path, "an animation channel targets a node that does not exist");
+            if (channel.target_node < 0 || std::size_t(channel.target_node) >= model.nodes.size())
+                fail(path, "animations[" + std::to_string(a) + "]: a channel targets node " + std::to_string(channel.target_node) + ", which does not exist");
+            if (!inScene[std::size_t(channel.target_node)]) continue;  // a node of another scene
             ObjectDesc& o = objects[std::size_t(objectOfNode[channel.target_node] - firstIndex)];
             const tinygltf::AnimationSampler& sampler = animation.samplers[std::size_t(channel.sampler)];
-            if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler);
-            else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler);
-            else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler);
+            if (channel.target_path == "translation") o.position = vec3Channel(path, model, sampler, timing);
+            else if (channel.target_path == "scale") o.scale = vec3Channel(path, model, sampler, timing);
+            else if (channel.target_path == "rotation") o.orientation = quatChannel(path, model, sampler, timing);
             else if (channel.target_path == "weights") {
                 const tinygltf::Node& node = model.nodes[std::size_t(channel.target_node)];
                 std::size_t targets = 0;
                 if (node.mesh >= 0 && std::size_t(node.mesh) < model.meshes.size())
                     for (const tinygltf::Primitive& prim : model.meshes[std::size_t(node.mesh)].primitives) targets = std::max(targets, prim.targets.size());
                 if (targets == 0) fail(path, "an animation of morph weights targets node " + std::to_string(channel.target_node) + ", whose mesh has no morph targets");
-                nodeWeights[channel.target_node] = weightChannels(path, model, sampler, targets);
+                nodeWeights[channel.target_node] = weightChannels(path, model, sampler, targets, timing);
             }
         }
+    }
 
     // Deforming primitives: morph targets and skins, shared where nothing of a node's own animates them
     std::map<int, std::shared_ptr<const Skin>> skins;

@@ -14,10 +14,18 @@ namespace keyray::scene {
 /// into the scene's objects, or -1), numbered from \p firstIndex. Animation times are seconds from the
 /// first frame. Node transforms (TRS or matrix) and animated translation, rotation and scale:
 /// STEP -> step, LINEAR -> linear (slerp for rotations), CUBICSPLINE -> Hermite with the file's in and out
-/// tangents (rotations: the spec's cubic of the quaternion components, normalised, resampled 16 times
-/// per segment for slerp). Skins and morph targets become a Deformer (deform.hpp) on the primitive's object:
+/// tangents (rotations: the spec's cubic of the quaternion components, normalised, exactly: a hermite
+/// QuatChannel). Skins and morph targets become a Deformer (deform.hpp) on the primitive's object:
 /// joints are the nodes' objects, skinned vertices are in the import root's space (parentIndex), morph
 /// weights are animated by the nodes' "weights" channels (else the node's or the mesh's weights). Throws keyray::Error.
-std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex);
+/// Only one animation plays: \p clip's (by name or index; the first by default, as viewers do; "none":
+/// none), placed in the scene's timeline by its offset, speed and loop. \p clips, when given, receives
+/// every animation of the file with its length. Only the nodes of the file's `scene` (else its first,
+/// else every root) are imported; triangle strips and fans become triangles, points and lines are left
+/// out with one warning. asset.version must be 2.x; an unsupported extension in extensionsRequired is an
+/// error, one only used a warning. Warnings (one line each) go to \p warnings when given.
+std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex,
+                                   const ClipPlacement& clip = {}, std::vector<ClipInfo>* clips = nullptr,
+                                   std::vector<std::string>* warnings = nullptr);
 
 }  // namespace keyray::scene
