@@ -226,6 +226,8 @@ void checkTaskTime(int width, int height, int spp, std::size_t frames, double ma
             << " of CPU time at 10 million samples a second per core, more than the " << duration(maxTimeHours * 3600)
             << " allowed (--max-time HOURS allows more)";
     throw Error(ErrorKind::Data, message.str());
+}
+
 /// The mean samples per pixel of \p samples over a frame (adaptive sampling takes fewer than spp).
 double meanSpp(std::uint64_t samples, const render::RenderSettingsOverride& settings) {
     return double(samples) / (double(settings.width) * double(settings.height));
