@@ -31,6 +31,12 @@ find_package(TBB CONFIG REQUIRED)
 find_package(tinyobjloader CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
+# Debian 12's libassimp-dev 5.2.5: config in lib/cmake/assimp-5.2, target assimp::assimp (the library reports
+# itself as 5.2.4); it pulls in draco, minizip, zlib and a static librt through its own config. Trap: Debian's
+# libdraco.so exports its own build of tinygltf (117 tinygltf:: symbols, another layout): wherever draco comes
+# before libtinygltf.so on a link line, tinygltf's calls bind to draco's copy and glTF loading corrupts memory.
+# So TinyGLTF::TinyGLTF is always named before assimp::assimp.
+find_package(assimp CONFIG REQUIRED)
 # Debian's OpenImageIO CMake target names OpenCV's include folder; the pkg-config target does not
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -69,10 +75,11 @@ add_library(keyray_scene STATIC
   src/scene/degenerate.cpp
   src/scene/turntable.cpp
   src/scene/gltf_import.cpp
+  src/scene/assimp_import.cpp
   src/scene/reference.cpp
   src/scene/textures.cpp
 )
-target_link_libraries(keyray_scene PUBLIC keyray_anim keyray_core PRIVATE yaml-cpp tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF)
+target_link_libraries(keyray_scene PUBLIC keyray_anim keyray_core PRIVATE yaml-cpp tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF assimp::assimp)
 
 add_library(keyray_render STATIC
   src/render/shapes.cpp
@@ -154,12 +161,14 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_mesh_smoothing.cpp
     tests/scene/test_camera_rigs.cpp
     tests/scene/test_gltf.cpp
+    tests/scene/test_assimp.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp
     tests/scene/test_environment_loader.cpp
   )
-  target_link_libraries(test_scene PRIVATE keyray_scene GTest::gtest_main)
+  # The tests write FBX files with Assimp's exporter (tinygltf before assimp: see find_package(assimp))
+  target_link_libraries(test_scene PRIVATE keyray_scene TinyGLTF::TinyGLTF assimp::assimp GTest::gtest_main)
   target_compile_definitions(test_scene PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_scene DISCOVERY_TIMEOUT 60)
   # A generated 1 M triangle OBJ loads, with progress lines when KEYRAY_PROGRESS=1 and none otherwise

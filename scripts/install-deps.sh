@@ -10,7 +10,7 @@ packages=(
   libembree-dev libtbb-dev
   libopenimageio-dev openimageio-tools
   libglm-dev libyaml-cpp-dev libcli11-dev
-  libtinyobjloader-dev libtinygltf-dev
+  libtinyobjloader-dev libtinygltf-dev libassimp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   fonts-dejavu-core ffmpeg
 )

@@ -4,7 +4,7 @@
 FROM debian:12 AS build
 RUN apt-get update && apt-get install -y --no-install-recommends \
         build-essential cmake pkg-config libembree-dev libtbb-dev libopenimageio-dev libglm-dev \
-        libyaml-cpp-dev libcli11-dev libtinyobjloader-dev libtinygltf-dev \
+        libyaml-cpp-dev libcli11-dev libtinyobjloader-dev libtinygltf-dev libassimp-dev \
     && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DKEYRAY_BUILD_TESTS=OFF -DKEYRAY_BUILD_BENCHMARKS=OFF \
@@ -13,7 +13,7 @@ RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=Release -DKEYRAY_BUILD_TESTS=OFF 
 
 FROM debian:12
 RUN apt-get update && apt-get install -y --no-install-recommends \
-        libembree3-3 libtbb12 libopenimageio2.4 libyaml-cpp0.7 libtinyobjloader2rc10 libtinygltf2d ffmpeg fonts-dejavu-core \
+        libembree3-3 libtbb12 libopenimageio2.4 libyaml-cpp0.7 libtinyobjloader2rc10 libtinygltf2d libassimp5 ffmpeg fonts-dejavu-core \
     && rm -rf /var/lib/apt/lists/*
 COPY --from=build /usr/local/bin/keyray /usr/local/bin/keyray
 # Frames are written by the user the pod runs as; run unprivileged

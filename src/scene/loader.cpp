@@ -9,6 +9,7 @@
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
 #include <keyray/scene/gltf_import.hpp>
+#include <keyray/scene/assimp_import.hpp>
 #include <keyray/scene/mesh_files.hpp>
 
 #include <algorithm>
@@ -171,8 +172,11 @@ void loadShapeMesh(const Loader& L, MapReader& map, K& shape) {
         auto& cached = L.meshes[{shape.file, variant}];
         if (!cached) {
             try {
-                cached = K::kSource == shapes::MeshSource::Obj ? loadObj(shape.file, smoothing, progressFromEnvironment())
-                                                               : tessellate(readBezierPatches(shape.file), variant);
+                if (K::kSource == shapes::MeshSource::Obj && isAssimpFormat(shape.file))
+                    cached = loadAssimpMesh(shape.file, smoothing);  // FBX, PLY, STL, ... (docs/scene-format.md)
+                else
+                    cached = K::kSource == shapes::MeshSource::Obj ? loadObj(shape.file, smoothing, progressFromEnvironment())
+                                                                   : tessellate(readBezierPatches(shape.file), variant);
             } catch (const Error& e) {
                 // Where in the scene the file was named, then what is wrong with it
                 const Node& file = *map.get("file");
@@ -268,6 +272,17 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     if (const Node* n = map.get("name")) o.name = text(L, *n, map.path("name"));
     if (const Node* n = map.get("shape")) o.shape = readShape(L, *n, map.path("shape"));
     else o.shape.kind = shapes::Empty{};  // a transform only: a pivot for children (and for a glTF import)
+    if (const Node* n = map.get("up")) {
+        // The model's up axis (OBJ, PLY and STL declare none): its triangles turned to Y up, once per file
+        const std::string up = text(L, *n, map.path("up"));
+        if (up != "x" && up != "y" && up != "z" && up != "-x" && up != "-y" && up != "-z")
+            L.fail(*n, map.path("up"), "expected x, y, z, -x, -y or -z, got " + excerpt(up));
+        auto* mesh = o.shape.as<shapes::Mesh>();
+        if (!mesh) L.fail(*n, map.path("up"), "only an object with a mesh shape has a model to turn upright");
+        auto& turned = L.meshes[{mesh->file + "#up=" + up, mesh->smooth.on ? int(std::lround(mesh->smooth.angle * 1e6)) : -1}];
+        if (!turned) turned = uprightMesh(mesh->mesh, up);
+        mesh->mesh = turned;
+    }
     if (const Node* n = map.get("material")) {
         if (n->kind == Kind::Map) {
             o.material = readMaterial(L, *n, map.path("material"), o.name);
@@ -319,6 +334,22 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
     if (const Node* n = map.get("gltf")) {
         if (!o.shape.isEmpty()) L.fail(*n, path, "an object with 'gltf' holds the imported nodes: give it no 'shape'");
         o.gltf = L.resolve(text(L, *n, map.path("gltf")));  // imported when the object has its index
+    }
+    if (const Node* n = map.get("model")) {
+        // Any model file keyray reads, its hierarchy and animation imported as for 'gltf'
+        if (!o.shape.isEmpty()) L.fail(*n, path, "an object with 'model' holds the imported nodes: give it no 'shape'");
+        if (!o.gltf.empty()) L.fail(*n, path, "give either 'gltf' or 'model', not both");
+        if (n->kind == Kind::Map) {
+            MapReader model(L, *n, map.path("model"));
+            o.gltf = L.resolve(text(L, model.require("file"), model.path("file")));
+            if (const Node* a = model.get("animation")) o.animation = text(L, *a, model.path("animation"));
+            model.finish();
+        } else {
+            o.gltf = L.resolve(text(L, *n, map.path("model")));
+        }
+        const std::string ext = lowerExtension(o.gltf);
+        if ((ext == ".gltf" || ext == ".glb") && !o.animation.empty())
+            L.fail(*n, map.path("model"), "choosing a glTF file's animation is not supported yet (all of its animations play)");
     }
     map.finish();
     return o;
@@ -491,11 +522,14 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 const int importRoot = int(scene.objects.size()) - 1;
                 std::vector<ObjectDesc> imported;
                 try {
-                    imported = importGltf(file, scene.objects.back().name, importRoot, importRoot + 1);
+                    const std::string ext = lowerExtension(file);
+                    imported = ext == ".gltf" || ext == ".glb" ? importGltf(file, scene.objects.back().name, importRoot, importRoot + 1)
+                                                               : importAssimp(file, scene.objects.back().name, importRoot, importRoot + 1,
+                                                                              scene.objects.back().animation);
                 } catch (const Error& e) {
                     // Where in the scene the file was named, then what is wrong with it (its kind kept)
                     std::ostringstream out;
-                    out << L.name() << ':' << item.line << ':' << item.column << ": " << indexPath("objects", i) << ".gltf: " << e.what();
+                    out << L.name() << ':' << item.line << ':' << item.column << ": " << indexPath("objects", i) << (given("model") ? ".model: " : ".gltf: ") << e.what();
                     throw Error(e.kind(), out.str());
                 }
                 for (ObjectDesc& o : imported) {

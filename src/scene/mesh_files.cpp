@@ -275,10 +275,8 @@ FileMaterial fileMaterial(const tinyobj::material_t& m) {
     f.baseColor = rgb(m.diffuse, 1);
     // Ks: the dielectric's F0 = 0.08 mean(Ks) (Blender's "specular" = mean(Ks), F0 = 0.08 specular), as an ior
     const glm::dvec3 ks = rgb(m.specular, 1);
-    const double sqrtF0 = std::sqrt(0.08 * (ks.x + ks.y + ks.z) / 3);
-    f.ior = (1 + sqrtF0) / (1 - sqrtF0);
-    // Ns: the Phong exponent whose lobe is as wide as GGX alpha = sqrt(2 / (Ns + 2)) (Walter et al. 2007)
-    f.roughness = std::sqrt(std::sqrt(2 / (number(m.shininess, 0, 1e6, 1) + 2)));
+    f.ior = iorOfSpecular(ks);
+    f.roughness = roughnessOfShininess(number(m.shininess, 0, 1e6, 1));
     // The PBR extension's Pr and Pm, when the file uses them (tinyobjloader reads 0 when absent)
     if (m.roughness > 0 || m.metallic > 0) {
         f.roughness = number(m.roughness, 0, 1, 0.5);
@@ -617,6 +615,14 @@ std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::S
     report.finish();
     return mesh;
 }
+
+double iorOfSpecular(const glm::dvec3& ks) {
+    const double sqrtF0 = std::sqrt(0.08 * (ks.x + ks.y + ks.z) / 3);
+    return (1 + sqrtF0) / (1 - sqrtF0);
+}
+
+// The Phong exponent whose lobe is as wide as GGX alpha = sqrt(2 / (Ns + 2)) (Walter et al. 2007)
+double roughnessOfShininess(double ns) { return std::sqrt(std::sqrt(2 / (ns + 2))); }
 
 materials::Pbr pbrMaterial(const shapes::FileMaterial& material) {
     materials::Pbr pbr;

@@ -40,6 +40,12 @@ LoadProgress progressFromEnvironment();
 std::shared_ptr<const MeshData> loadObj(const std::string& path, const shapes::Smoothing& smoothing = {},
                                         const LoadProgress& progress = {});
 
+/// A classic material's specular colour (Ks, clamped to [0, 1]) as the pbr kind's ior: F0 = 0.08 mean(Ks).
+double iorOfSpecular(const glm::dvec3& ks);
+
+/// A Phong exponent (Ns, >= 0) as the pbr kind's roughness: sqrt(GGX alpha), alpha = sqrt(2 / (Ns + 2)).
+double roughnessOfShininess(double ns);
+
 /// The pbr material of a mesh file's material.
 materials::Pbr pbrMaterial(const shapes::FileMaterial& material);
 

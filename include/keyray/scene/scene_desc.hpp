@@ -149,6 +149,7 @@ struct ObjectDesc {
     ScalarChannel visible{1.0};              ///< visible where >= 0.5; step interpolated
     int parent = -1;                         ///< index into SceneDesc::objects
     std::string gltf;                        ///< a glTF file whose nodes are imported as this empty's children
+    std::string animation;                   ///< `model: {animation}`: the clip imported ("" the first, "none")
 };
 
 /// A light: one of the kinds in lights/registry.hpp.

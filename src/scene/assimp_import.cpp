@@ -1,0 +1,632 @@
+#include <keyray/scene/assimp_import.hpp>
+
+#include <keyray/core/error.hpp>
+#include <keyray/core/paths.hpp>
+#include <keyray/core/text.hpp>
+
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/Importer.hpp>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtx/matrix_decompose.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <functional>
+#include <map>
+#include <optional>
+
+namespace keyray::scene {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) { throw Error(ErrorKind::Data, path + ": " + what); }
+
+/// Assimp's own message, short: its first line, escaped and cut
+std::string assimpMessage(const std::string& message) {
+    const std::string line = message.substr(0, message.find('\n'));
+    return line.empty() ? "no reason given" : excerpt(line, 120);
+}
+
+/// Every file Assimp opens besides the model itself (a Collada's external parts, an OBJ's .mtl read
+/// by some importers, ...) is resolved by resolveModelReference: inside the model's folder tree. The
+/// first refusal is kept and thrown after the read (Assimp's callbacks must not throw).
+class ContainedIOSystem : public Assimp::DefaultIOSystem {
+public:
+    explicit ContainedIOSystem(std::string model) : model_(std::move(model)) {}
+
+    bool Exists(const char* file) const override {
+        const std::optional<std::string> resolved = resolve(file);
+        return resolved && DefaultIOSystem::Exists(resolved->c_str());
+    }
+    Assimp::IOStream* Open(const char* file, const char* mode) override {
+        if (std::string(mode).find_first_of("wa+") != std::string::npos) return nullptr;  // keyray writes no model files
+        const std::optional<std::string> resolved = resolve(file);
+        return resolved ? DefaultIOSystem::Open(resolved->c_str(), mode) : nullptr;
+    }
+
+    mutable std::optional<Error> error;
+
+private:
+    std::optional<std::string> resolve(const char* file) const {
+        const std::string name(file ? file : "");
+        if (name == model_) return name;
+        const std::string folder = fs::path(model_).parent_path().string();
+        const std::string reference = !folder.empty() && name.rfind(folder + "/", 0) == 0 ? name.substr(folder.size() + 1) : name;
+        try {
+            return resolveModelReference(model_, reference, "file");
+        } catch (const Error& e) {
+            if (!error) error = e;
+            return std::nullopt;
+        }
+    }
+    std::string model_;
+};
+
+/// Assimp reads what it can of a cut ASCII PLY or STL and says nothing: the file's own structure is
+/// checked first (an ASCII STL ends with `endsolid`; an ASCII PLY has a line for each element its
+/// header declares).
+void checkComplete(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext != ".stl" && ext != ".ply") return;
+    std::ifstream in(path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (ext == ".stl") {
+        // ASCII when it starts with "solid" and has no NUL in its first 84 bytes (binary STL headers may start with "solid")
+        const bool ascii = text.rfind("solid", 0) == 0 && text.find('\0') >= std::min<std::size_t>(84, text.size());
+        if (ascii && text.find("endsolid") == std::string::npos) fail(path, "an ASCII STL file without 'endsolid': cut short?");
+        return;
+    }
+    const std::size_t header = text.find("end_header");
+    if (text.rfind("ply", 0) != 0 || header == std::string::npos || text.find("format ascii") > header) return;  // Assimp's own checks
+    std::istringstream lines(text.substr(0, header));
+    std::size_t declared = 0;
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::string keyword, name;
+        double count = 0;
+        if (words >> keyword >> name >> count && keyword == "element" && count > 0) declared += std::size_t(std::min(count, 1e15));
+    }
+    std::size_t present = 0;
+    std::istringstream body(text.substr(text.find('\n', header) == std::string::npos ? text.size() : text.find('\n', header) + 1));
+    for (std::string line; std::getline(body, line);)
+        if (line.find_first_not_of(" \t\r") != std::string::npos) ++present;
+    if (present < declared)
+        fail(path, "its header declares " + std::to_string(declared) + " elements, but only " + std::to_string(present) + " lines follow it: cut short?");
+}
+
+/// The file read by Assimp, triangulated, with points and lines dropped, identical vertices joined, UVs
+/// flipped to glTF's convention and the result validated; normals generated where the file has none
+/// (flat, or smooth up to \p smoothing's angle).
+class Reader {
+public:
+    Reader(const std::string& path, const shapes::Smoothing& smoothing) : path_(path) {
+        requireReadableFile(path);
+        std::error_code ec;
+        if (fs::file_size(path, ec) == 0 && !ec) fail(path, "is empty (0 bytes)");
+        checkComplete(path);
+        auto* io = new ContainedIOSystem(path);  // owned by the importer
+        importer_.SetIOHandler(io);
+        importer_.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+        importer_.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);  // no $AssimpFbx$ helper nodes
+        importer_.SetPropertyBool(AI_CONFIG_PP_FD_REMOVE, true);                 // degenerate triangles dropped
+        unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_JoinIdenticalVertices | aiProcess_FlipUVs |
+                         aiProcess_FindDegenerates | aiProcess_FindInvalidData | aiProcess_ValidateDataStructure;
+        if (smoothing.on) {
+            importer_.SetPropertyFloat(AI_CONFIG_PP_GSN_MAX_SMOOTHING_ANGLE, float(std::min(smoothing.angle, 179.9)));
+            flags |= aiProcess_GenSmoothNormals;
+        } else {
+            flags |= aiProcess_GenNormals;
+        }
+        try {
+            scene_ = importer_.ReadFile(path, flags);
+        } catch (const std::exception& e) {
+            fail(path, "cannot be read: " + assimpMessage(e.what()));
+        }
+        if (io->error) throw *io->error;  // a file it refers to outside the model's folder, missing or unreadable
+        if (!scene_) fail(path, "cannot be read: " + assimpMessage(importer_.GetErrorString()));
+        if (!scene_->mRootNode) fail(path, "has no nodes");
+    }
+    Reader(const Reader&) = delete;
+    Reader& operator=(const Reader&) = delete;
+
+    const aiScene& scene() const { return *scene_; }
+
+private:
+    std::string path_;
+    Assimp::Importer importer_;
+    const aiScene* scene_ = nullptr;
+};
+
+glm::dmat4 matrixOf(const aiMatrix4x4& m) {
+    // aiMatrix4x4 is row-major (a1..a4 the first row); glm is column-major
+    return glm::dmat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3, m.a4, m.b4, m.c4, m.d4);
+}
+
+template <typename T>
+std::optional<T> metadata(const aiScene& scene, const char* key) {
+    if (!scene.mMetaData) return std::nullopt;
+    T value{};
+    if (!scene.mMetaData->Get(key, value)) return std::nullopt;
+    return value;
+}
+
+/// keyray-from-file for an FBX file: its axes (UpAxis, FrontAxis, CoordAxis with their signs) turned to
+/// keyray's (right +X, up +Y, front +Z) and its unit (UnitScaleFactor centimetres) to metres. Identity for
+/// other formats: Assimp applies Collada's <up_axis> and <unit> to the root node itself.
+glm::dmat4 keyrayFromFile(const std::string& path, const aiScene& scene) {
+    const auto format = metadata<aiString>(scene, "SourceAsset_Format");
+    if (!format || std::string(format->C_Str()).find("FBX") == std::string::npos) return glm::dmat4(1);
+    auto axis = [&](const char* key, const char* signKey, int otherwise) {
+        const int a = metadata<int32_t>(scene, key).value_or(otherwise);
+        const int sign = metadata<int32_t>(scene, signKey).value_or(1);
+        if (a < 0 || a > 2 || (sign != 1 && sign != -1))
+            fail(path, std::string(key) + " " + std::to_string(a) + " (sign " + std::to_string(sign) + "): expected an axis 0, 1 or 2 and a sign 1 or -1");
+        glm::dvec3 v(0);
+        v[a] = sign;
+        return v;
+    };
+    const glm::dvec3 right = axis("CoordAxis", "CoordAxisSign", 0), up = axis("UpAxis", "UpAxisSign", 1), front = axis("FrontAxis", "FrontAxisSign", 2);
+    if (std::abs(glm::dot(right, up)) + std::abs(glm::dot(up, front)) + std::abs(glm::dot(right, front)) > 0)
+        fail(path, "its CoordAxis, UpAxis and FrontAxis are not three different axes");
+    // Rows: keyray's X is the file's right, Y its up, Z its front
+    glm::dmat4 m(1);
+    for (int c = 0; c < 3; ++c) {
+        m[c][0] = right[c];
+        m[c][1] = up[c];
+        m[c][2] = front[c];
+    }
+    double centimetres = 1;
+    if (const auto f = metadata<double>(scene, "UnitScaleFactor")) centimetres = *f;
+    else if (const auto g = metadata<float>(scene, "UnitScaleFactor")) centimetres = *g;
+    if (!std::isfinite(centimetres) || centimetres <= 0) fail(path, "UnitScaleFactor " + formatNumber(centimetres) + ": expected a positive number");
+    return glm::scale(glm::dmat4(1), glm::dvec3(centimetres / 100)) * m;
+}
+
+bool finite(const aiVector3D& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+/// A texture of an Assimp material: an embedded image ("*0", or one an FBX carries under its file name)
+/// read from memory, else a file resolved against the model's folder (backslashes read as slashes).
+std::optional<TextureRef> textureOf(const std::string& path, const aiScene& scene, const aiMaterial& m, aiTextureType type,
+                                    TextureColorSpace space, const std::string& what) {
+    if (m.GetTextureCount(type) == 0) return std::nullopt;
+    aiString name;
+    unsigned uvIndex = 0;
+    if (m.GetTexture(type, 0, &name, nullptr, &uvIndex) != AI_SUCCESS) return std::nullopt;
+    TextureRef ref;
+    ref.colorSpace = space;
+    ref.texCoord = uvIndex == 1 ? 1 : 0;
+    std::string file = name.C_Str();
+    if (file.empty()) return std::nullopt;
+    if (const aiTexture* embedded = scene.GetEmbeddedTexture(file.c_str())) {
+        if (embedded->mHeight != 0) fail(path, what + " '" + escapeControl(file) + "': an uncompressed embedded texture (only encoded images are read)");
+        const auto* bytes = reinterpret_cast<const unsigned char*>(embedded->pcData);
+        ref.bytes = std::make_shared<std::vector<unsigned char>>(bytes, bytes + embedded->mWidth);
+        std::string hint = embedded->achFormatHint;
+        if (hint.empty() || hint.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789") != std::string::npos) hint = "png";
+        ref.path = path + "#texture" + (file[0] == '*' ? file.substr(1) : fs::path(file).stem().string()) + "." + hint;
+        ref.where = path + ": " + what + " " + escapeControl(file);
+        return ref;
+    }
+    std::replace(file.begin(), file.end(), '\\', '/');
+    ref.path = resolveModelTexture(path, file, what);
+    ref.where = path + ": " + what + " " + file;
+    return ref;
+}
+
+/// An Assimp material in the pbr kind's numbers: its PBR properties (base colour, metallic and roughness
+/// factors, as glTF and newer FBX files give) where present, else the classic ones mapped as an .mtl's
+/// (diffuse, specular and shininess, emissive, opacity); and its textures.
+shapes::FileMaterial fileMaterial(const std::string& path, const aiScene& scene, const aiMaterial& m) {
+    auto unit = [](double v, double lo, double hi, double otherwise) { return std::isfinite(v) ? std::clamp(v, lo, hi) : otherwise; };
+    auto rgb = [&](const aiColor4D& c, double hi) { return glm::dvec3(unit(c.r, 0, hi, 0), unit(c.g, 0, hi, 0), unit(c.b, 0, hi, 0)); };
+    shapes::FileMaterial f;
+    aiString name;
+    f.name = m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? name.C_Str() : "";
+    aiColor4D c;
+    float x = 0;
+    if (m.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) {
+        f.baseColor = rgb(c, 1);
+        f.metallic = m.Get(AI_MATKEY_METALLIC_FACTOR, x) == AI_SUCCESS ? unit(x, 0, 1, 0) : 0;
+        f.roughness = m.Get(AI_MATKEY_ROUGHNESS_FACTOR, x) == AI_SUCCESS ? unit(x, 0, 1, 0.5) : 0.5;
+    } else {
+        if (m.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) f.baseColor = rgb(c, 1);
+        float strength = 1;
+        m.Get(AI_MATKEY_SHININESS_STRENGTH, strength);
+        if (m.Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS) f.ior = iorOfSpecular(rgb(c, 1) * unit(strength, 0, 1, 1));
+        // The shininess as an .mtl's Ns (Assimp's FBX reader derives a roughness factor of its own from it,
+        // by another rule: the factor is used only without a shininess)
+        if (m.Get(AI_MATKEY_SHININESS, x) == AI_SUCCESS) f.roughness = roughnessOfShininess(unit(x, 0, 1e6, 1));
+        else if (m.Get(AI_MATKEY_ROUGHNESS_FACTOR, x) == AI_SUCCESS) f.roughness = unit(x, 0, 1, 0.5);
+        if (m.Get(AI_MATKEY_METALLIC_FACTOR, x) == AI_SUCCESS) f.metallic = unit(x, 0, 1, 0);
+    }
+    if (m.Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) {
+        float intensity = 1;
+        m.Get(AI_MATKEY_EMISSIVE_INTENSITY, intensity);
+        f.emission = rgb(c, 1e9) * unit(intensity, 0, 1e9, 1);
+    }
+    if (m.Get(AI_MATKEY_TRANSMISSION_FACTOR, x) == AI_SUCCESS) f.transmission = unit(x, 0, 1, 0);
+    if (m.Get(AI_MATKEY_OPACITY, x) == AI_SUCCESS) f.opacity = unit(x, 0, 1, 1);
+
+    const std::string what = "material '" + escapeControl(f.name) + "'";
+    MaterialTextures& t = f.textures;
+    auto base = textureOf(path, scene, m, aiTextureType_BASE_COLOR, TextureColorSpace::Srgb, what + " base colour texture");
+    if (!base) base = textureOf(path, scene, m, aiTextureType_DIFFUSE, TextureColorSpace::Srgb, what + " diffuse texture");
+    if (base) t.params.push_back({"base_color", *base});
+    if (auto e = textureOf(path, scene, m, aiTextureType_EMISSIVE, TextureColorSpace::Srgb, what + " emissive texture")) {
+        t.params.push_back({"emission", *e});
+        if (f.emission == glm::dvec3(0)) f.emission = glm::dvec3(1);  // the texture is the emission
+    }
+    if (auto n = textureOf(path, scene, m, aiTextureType_NORMALS, TextureColorSpace::Linear, what + " normal texture")) t.normalMap = NormalMap{*n, 1};
+    if (auto a = textureOf(path, scene, m, aiTextureType_OPACITY, TextureColorSpace::Linear, what + " opacity texture")) {
+        t.alpha.mode = AlphaMode::Mask;
+        t.alpha.factor = f.opacity;
+        t.alpha.texture = *a;
+    } else if (f.opacity < 1) {
+        t.alpha.mode = AlphaMode::Blend;
+        t.alpha.factor = f.opacity;
+    }
+    return f;
+}
+
+/// Assimp's stand-ins for formats without materials (STL's "DefaultMaterial", PLY's unnamed grey): no
+/// material of the file's own
+bool isDefaultMaterial(const aiMaterial& m) {
+    aiString name;
+    if (m.Get(AI_MATKEY_NAME, name) != AI_SUCCESS) return true;
+    const std::string text = name.C_Str();
+    return text.empty() || text == AI_DEFAULT_MATERIAL_NAME;
+}
+
+/// Appends aiMesh \p index, transformed by \p m (object-from-mesh), to \p out: positions, normals (by the
+/// inverse transpose), tangents, UV sets 0 and 1, vertex colours; missing attributes padded so each is
+/// empty or one per position. Checks every number.
+void appendMesh(const std::string& path, const aiScene& scene, unsigned index, const glm::dmat4& m, MeshData& out) {
+    const aiMesh& mesh = *scene.mMeshes[index];
+    const std::string what = "mesh " + std::to_string(index) + (mesh.mName.length ? " '" + escapeControl(mesh.mName.C_Str()) + "'" : std::string());
+    if (!mesh.mVertices) fail(path, what + " has no positions");
+    const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(glm::dmat3(m)));
+    const auto base = unsigned(out.positions.size());
+    const std::size_t before = out.positions.size();
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+        const aiVector3D& p = mesh.mVertices[v];
+        if (!finite(p)) fail(path, what + ": vertex " + std::to_string(v) + " has a number that is not finite");
+        out.positions.push_back(glm::vec3(m * glm::dvec4(p.x, p.y, p.z, 1)));
+        glm::dvec3 n(0, 1, 0);
+        if (mesh.mNormals && finite(mesh.mNormals[v])) n = normalMatrix * glm::dvec3(mesh.mNormals[v].x, mesh.mNormals[v].y, mesh.mNormals[v].z);
+        const double length = glm::length(n);
+        out.normals.push_back(length > 0 && std::isfinite(length) ? glm::vec3(n / length) : glm::vec3(0, 1, 0));
+    }
+    auto pad = [&](auto& list, auto value) {
+        if (list.size() < before) list.resize(before, value);
+    };
+    for (int set = 0; set < 2; ++set)
+        if (mesh.mTextureCoords[set]) {
+            pad(out.attributes.uv[set], glm::vec2(0));
+            for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+                const aiVector3D& uv = mesh.mTextureCoords[set][v];
+                out.attributes.uv[set].push_back(std::isfinite(uv.x) && std::isfinite(uv.y) ? glm::vec2(uv.x, uv.y) : glm::vec2(0));
+            }
+        }
+    if (mesh.mColors[0]) {
+        pad(out.attributes.colors, glm::vec4(1));
+        for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+            const aiColor4D& c = mesh.mColors[0][v];
+            auto unit = [](float x) { return std::isfinite(x) ? std::clamp(x, 0.0f, 1.0f) : 1.0f; };
+            out.attributes.colors.emplace_back(unit(c.r), unit(c.g), unit(c.b), unit(c.a));
+        }
+    }
+    if (mesh.mTangents && mesh.mBitangents && mesh.mNormals) {
+        pad(out.attributes.tangents, glm::vec4(1, 0, 0, 1));
+        for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+            const glm::dvec3 t = glm::dmat3(m) * glm::dvec3(mesh.mTangents[v].x, mesh.mTangents[v].y, mesh.mTangents[v].z);
+            const glm::dvec3 b = glm::dmat3(m) * glm::dvec3(mesh.mBitangents[v].x, mesh.mBitangents[v].y, mesh.mBitangents[v].z);
+            const double length = glm::length(t);
+            const glm::dvec3 n = out.normals[base + v];
+            const bool ok = length > 0 && std::isfinite(length) && std::isfinite(glm::length(b));
+            out.attributes.tangents.emplace_back(ok ? glm::vec3(t / length) : glm::vec3(1, 0, 0), glm::dot(glm::cross(n, t), b) < 0 ? -1.0f : 1.0f);
+        }
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+        const aiFace& face = mesh.mFaces[f];
+        if (face.mNumIndices != 3) continue;  // points and lines were removed; nothing else is left
+        for (unsigned k = 0; k < 3; ++k) {
+            if (face.mIndices[k] >= mesh.mNumVertices) fail(path, what + ": face " + std::to_string(f) + " has index " + std::to_string(face.mIndices[k]) + ", out of range");
+            out.indices.push_back(base + face.mIndices[k]);
+        }
+    }
+    // Attributes this mesh lacks, where an earlier one had them
+    const std::size_t after = out.positions.size();
+    for (int set = 0; set < 2; ++set)
+        if (!out.attributes.uv[set].empty()) out.attributes.uv[set].resize(after, glm::vec2(0));
+    if (!out.attributes.colors.empty()) out.attributes.colors.resize(after, glm::vec4(1));
+    if (!out.attributes.tangents.empty()) out.attributes.tangents.resize(after, glm::vec4(1, 0, 0, 1));
+}
+
+/// Every node with the transform from it to the file's root, parents before children
+void visitNodes(const aiNode& node, const glm::dmat4& rootFromParent, const std::function<void(const aiNode&, const glm::dmat4&)>& visit,
+                int depth = 0) {
+    if (depth > 1000) throw Error(ErrorKind::Data, std::string("the node hierarchy is more than 1000 deep"));
+    const glm::dmat4 rootFromNode = rootFromParent * matrixOf(node.mTransformation);
+    visit(node, rootFromNode);
+    for (unsigned c = 0; c < node.mNumChildren; ++c)
+        if (node.mChildren[c]) visitNodes(*node.mChildren[c], rootFromNode, visit, depth + 1);
+}
+
+void requireTriangles(const std::string& path, const MeshData& mesh) {
+    if (mesh.indices.empty()) fail(path, "has no triangles");
+}
+
+/// The mesh of one material's triangles, or of every material's
+std::shared_ptr<MeshData> meshOfNodes(const std::string& path, const aiScene& scene, const glm::dmat4& keyrayFromRoot, std::optional<unsigned> material) {
+    auto mesh = std::make_shared<MeshData>();
+    try {
+        visitNodes(*scene.mRootNode, keyrayFromRoot, [&](const aiNode& node, const glm::dmat4& m) {
+            for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+                const unsigned index = node.mMeshes[i];
+                if (index >= scene.mNumMeshes) fail(path, "a node names mesh " + std::to_string(index) + ", which does not exist");
+                if (!material || scene.mMeshes[index]->mMaterialIndex == *material) appendMesh(path, scene, index, m, *mesh);
+            }
+        });
+    } catch (const Error& e) {
+        if (std::string(e.what()).rfind(path, 0) == 0) throw;
+        fail(path, e.what());
+    }
+    return mesh;
+}
+
+std::string nodeName(const aiNode& node, std::size_t index) {
+    return node.mName.length ? escapeControl(node.mName.C_Str()) : "node" + std::to_string(index);
+}
+
+}  // namespace
+
+bool isAssimpFormat(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext.empty() || ext == ".obj" || ext == ".bpt" || ext == ".gltf" || ext == ".glb") return false;
+    static const Assimp::Importer importer;
+    return importer.IsExtensionSupported(ext);
+}
+
+std::shared_ptr<const MeshData> loadAssimpMesh(const std::string& path, const shapes::Smoothing& smoothing) {
+    const Reader reader(path, smoothing);
+    const aiScene& scene = reader.scene();
+    const glm::dmat4 keyrayFromRoot = keyrayFromFile(path, scene);
+    std::shared_ptr<MeshData> whole = meshOfNodes(path, scene, keyrayFromRoot, std::nullopt);
+    requireTriangles(path, *whole);
+    // The materials the triangles use, in order of first use, each a part when there are several
+    std::vector<unsigned> used;
+    std::map<unsigned, std::size_t> triangles;
+    visitNodes(*scene.mRootNode, glm::dmat4(1), [&](const aiNode& node, const glm::dmat4&) {
+        for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+            const aiMesh& mesh = *scene.mMeshes[node.mMeshes[i]];
+            if (std::find(used.begin(), used.end(), mesh.mMaterialIndex) == used.end()) used.push_back(mesh.mMaterialIndex);
+            triangles[mesh.mMaterialIndex] += mesh.mNumFaces;
+        }
+    });
+    auto materialOf = [&](unsigned index) -> std::optional<shapes::FileMaterial> {
+        if (index >= scene.mNumMaterials || !scene.mMaterials[index] || isDefaultMaterial(*scene.mMaterials[index])) return std::nullopt;
+        return fileMaterial(path, scene, *scene.mMaterials[index]);
+    };
+    const auto most = std::max_element(triangles.begin(), triangles.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    if (most != triangles.end())
+        if (const auto m = materialOf(most->first)) whole->defaultColor = m->baseColor;
+    if (used.size() == 1) {
+        whole->material = materialOf(used[0]);
+    } else {
+        for (unsigned id : used) whole->parts.push_back({materialOf(id), meshOfNodes(path, scene, keyrayFromRoot, id)});
+    }
+    return whole;
+}
+
+std::vector<ModelClip> assimpClips(const std::string& path) {
+    const Reader reader(path, {});
+    const aiScene& scene = reader.scene();
+    std::vector<ModelClip> clips;
+    for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
+        const aiAnimation& animation = *scene.mAnimations[a];
+        const double ticks = animation.mTicksPerSecond > 0 ? animation.mTicksPerSecond : 25;  // Assimp's documented default
+        clips.push_back({animation.mName.length ? escapeControl(animation.mName.C_Str()) : "clip" + std::to_string(a), animation.mDuration / ticks});
+    }
+    return clips;
+}
+
+std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex, const std::string& animationName) {
+    const Reader reader(path, {});
+    const aiScene& scene = reader.scene();
+    const glm::dmat4 keyrayFromRoot = keyrayFromFile(path, scene);
+
+    std::vector<ObjectDesc> objects;
+    std::map<const aiNode*, int> objectOfNode;  // -> index into the scene's objects
+    std::map<std::string, std::size_t> nameCount;
+    std::map<std::string, int> objectOfName;    // a node name -> its object, for the animation channels
+    std::map<unsigned, std::shared_ptr<const MeshData>> meshes;
+    std::map<unsigned, MaterialDesc> materials;
+    std::size_t nodeIndex = 0;
+    auto trs = [&](ObjectDesc& o, const glm::dmat4& m, const std::string& node) {
+        glm::dvec3 t(0), s(1), skew;
+        glm::dvec4 perspective;
+        glm::dquat r(1, 0, 0, 0);
+        if (!glm::decompose(m, s, r, t, skew, perspective) || !std::isfinite(glm::dot(t, t) + glm::dot(s, s) + r.w + r.x + r.y + r.z) ||
+            s.x == 0 || s.y == 0 || s.z == 0)
+            fail(path, "node '" + node + "': its transformation does not decompose into translation, rotation and scale");
+        try {
+            o.position = Vec3Channel(t);
+            o.orientation = QuatChannel(glm::normalize(r));
+            o.scale = Vec3Channel(s);
+        } catch (const anim::ChannelError& e) {
+            fail(path, "node '" + node + "': " + e.what());
+        }
+    };
+    try {
+        std::function<void(const aiNode&, int, int)> visit = [&](const aiNode& node, int parent, int depth) {
+            if (depth > 1000) fail(path, "the node hierarchy is more than 1000 deep");
+            std::string name = nodeName(node, nodeIndex++);
+            const std::size_t seen = nameCount[name]++;
+            const std::string unique = seen ? name + "~" + std::to_string(seen + 1) : name;  // Assimp's names may repeat
+            ObjectDesc o;
+            o.name = prefix + "/" + unique;
+            o.shape.kind = shapes::Empty{};
+            o.parent = parent;
+            // The root node carries the file's axes and unit
+            trs(o, parent == parentIndex ? keyrayFromRoot * matrixOf(node.mTransformation) : matrixOf(node.mTransformation), unique);
+            const int self = firstIndex + int(objects.size());
+            objectOfNode[&node] = self;
+            if (!objectOfName.count(node.mName.C_Str())) objectOfName[node.mName.C_Str()] = self;
+            objects.push_back(std::move(o));
+            for (unsigned i = 0; i < node.mNumMeshes; ++i) {
+                const unsigned index = node.mMeshes[i];
+                if (index >= scene.mNumMeshes) fail(path, "node '" + unique + "' names mesh " + std::to_string(index) + ", which does not exist");
+                auto& built = meshes[index];
+                if (!built) {
+                    auto data = std::make_shared<MeshData>();
+                    appendMesh(path, scene, index, glm::dmat4(1), *data);
+                    built = data;
+                }
+                if (built->indices.empty()) continue;  // points or lines only
+                ObjectDesc part;
+                part.name = objects[std::size_t(self - firstIndex)].name + (node.mNumMeshes > 1 ? "#" + std::to_string(i) : "#mesh");
+                shapes::Mesh shape;
+                shape.file = path + "#" + std::to_string(index);
+                shape.mesh = built;
+                part.shape.kind = shape;
+                part.parent = self;
+                const unsigned m = scene.mMeshes[index]->mMaterialIndex;
+                if (!materials.count(m)) {
+                    MaterialDesc material;
+                    if (m < scene.mNumMaterials && scene.mMaterials[m] && !isDefaultMaterial(*scene.mMaterials[m])) {
+                        const shapes::FileMaterial f = fileMaterial(path, scene, *scene.mMaterials[m]);
+                        material.kind = pbrMaterial(f);
+                        material.textures = f.textures;
+                    }
+                    materials[m] = material;
+                }
+                part.material = materials[m];
+                objects.push_back(std::move(part));
+            }
+            for (unsigned c = 0; c < node.mNumChildren; ++c)
+                if (node.mChildren[c]) visit(*node.mChildren[c], self, depth + 1);
+        };
+        visit(*scene.mRootNode, parentIndex, 0);
+    } catch (const Error& e) {
+        if (std::string(e.what()).rfind(path, 0) == 0) throw;
+        fail(path, e.what());
+    }
+
+    // The clip: the first, none, or the one named
+    if (animationName == "none" || scene.mNumAnimations == 0) {
+        if (!animationName.empty() && animationName != "none") fail(path, "has no animation '" + animationName + "' (it has none)");
+        return objects;
+    }
+    const aiAnimation* clip = scene.mAnimations[0];
+    if (!animationName.empty()) {
+        clip = nullptr;
+        std::string names;
+        for (const ModelClip& c : assimpClips(path)) names += (names.empty() ? "" : ", ") + ("'" + c.name + "'");
+        for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
+            if (escapeControl(scene.mAnimations[a]->mName.C_Str()) == animationName || "clip" + std::to_string(a) == animationName) clip = scene.mAnimations[a];
+        if (!clip) fail(path, "has no animation '" + escapeControl(animationName) + "' (it has " + names + ")");
+    }
+    const double ticks = clip->mTicksPerSecond > 0 ? clip->mTicksPerSecond : 25;
+    const anim::ChannelOptions hold{anim::Interpolation::Linear, anim::Extrapolation::Hold, anim::Extrapolation::Hold};
+    for (unsigned c = 0; c < clip->mNumChannels; ++c) {
+        const aiNodeAnim& channel = *clip->mChannels[c];
+        const auto found = objectOfName.find(channel.mNodeName.C_Str());
+        const std::string node = escapeControl(channel.mNodeName.C_Str());
+        if (found == objectOfName.end()) fail(path, "an animation channel targets node '" + node + "', which does not exist");
+        ObjectDesc& o = objects[std::size_t(found->second - firstIndex)];
+        // The root's channels are in the file's axes: keyray's are the conversion times them
+        const bool root = o.parent == parentIndex;
+        const glm::dmat4 convert = root ? keyrayFromRoot : glm::dmat4(1);
+        glm::dvec3 convertScale(1), skew;
+        glm::dvec4 perspective;
+        glm::dquat convertRotation(1, 0, 0, 0);
+        glm::dvec3 convertTranslation(0);
+        glm::decompose(convert, convertScale, convertRotation, convertTranslation, skew, perspective);
+        auto time = [&](double t, const char* what, unsigned k) {
+            if (!std::isfinite(t)) fail(path, "node '" + node + "' " + what + " key " + std::to_string(k) + ": a time that is not finite");
+            return t / ticks;
+        };
+        try {
+            if (channel.mNumPositionKeys > 0) {
+                std::vector<anim::Key<glm::dvec3>> keys;
+                for (unsigned k = 0; k < channel.mNumPositionKeys; ++k) {
+                    const aiVectorKey& key = channel.mPositionKeys[k];
+                    if (!finite(key.mValue)) fail(path, "node '" + node + "' position key " + std::to_string(k) + ": a number that is not finite");
+                    anim::Key<glm::dvec3> out;
+                    out.time = time(key.mTime, "position", k);
+                    out.value = glm::dvec3(convert * glm::dvec4(key.mValue.x, key.mValue.y, key.mValue.z, 1));
+                    keys.push_back(out);
+                }
+                o.position = Vec3Channel(keys, hold);
+            }
+            if (channel.mNumRotationKeys > 0) {
+                std::vector<anim::QuatKey> keys;
+                for (unsigned k = 0; k < channel.mNumRotationKeys; ++k) {
+                    const aiQuatKey& key = channel.mRotationKeys[k];
+                    const glm::dquat q(key.mValue.w, key.mValue.x, key.mValue.y, key.mValue.z);
+                    if (!std::isfinite(q.w + q.x + q.y + q.z)) fail(path, "node '" + node + "' rotation key " + std::to_string(k) + ": a number that is not finite");
+                    keys.push_back({time(key.mTime, "rotation", k), convertRotation * q, anim::Interpolation::Linear});
+                }
+                o.orientation = QuatChannel(keys, hold);
+            }
+            if (channel.mNumScalingKeys > 0) {
+                std::vector<anim::Key<glm::dvec3>> keys;
+                for (unsigned k = 0; k < channel.mNumScalingKeys; ++k) {
+                    const aiVectorKey& key = channel.mScalingKeys[k];
+                    if (!finite(key.mValue) || key.mValue.x == 0 || key.mValue.y == 0 || key.mValue.z == 0)
+                        fail(path, "node '" + node + "' scaling key " + std::to_string(k) + ": expected finite numbers other than 0");
+                    anim::Key<glm::dvec3> out;
+                    out.time = time(key.mTime, "scaling", k);
+                    out.value = convertScale * glm::dvec3(key.mValue.x, key.mValue.y, key.mValue.z);
+                    keys.push_back(out);
+                }
+                o.scale = Vec3Channel(keys, hold);
+            }
+        } catch (const anim::ChannelError& e) {
+            fail(path, "node '" + node + "' animation: " + e.what());
+        }
+    }
+    return objects;
+}
+
+std::shared_ptr<const MeshData> uprightMesh(const std::shared_ptr<const MeshData>& mesh, const std::string& up) {
+    const glm::dvec3 degrees = uprightRotation(up);
+    if (!mesh || degrees == glm::dvec3(0)) return mesh;
+    const glm::dmat3 r = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(degrees.z), glm::dvec3(0, 0, 1)) *
+                                    glm::rotate(glm::dmat4(1.0), glm::radians(degrees.y), glm::dvec3(0, 1, 0)) *
+                                    glm::rotate(glm::dmat4(1.0), glm::radians(degrees.x), glm::dvec3(1, 0, 0)));
+    auto turned = std::make_shared<MeshData>(*mesh);
+    // Quarter turns: rounded, so that an axis maps exactly onto an axis
+    auto turn = [&](const glm::vec3& v) {
+        glm::dvec3 out(0);
+        for (int row = 0; row < 3; ++row)
+            for (int col = 0; col < 3; ++col) out[row] += std::round(r[col][row]) * double(v[col]);
+        return glm::vec3(out);
+    };
+    for (glm::vec3& p : turned->positions) p = turn(p);
+    for (glm::vec3& n : turned->normals) n = turn(n);
+    for (glm::vec4& t : turned->attributes.tangents) t = glm::vec4(turn(glm::vec3(t)), t.w);
+    for (shapes::MeshPart& part : turned->parts) part.mesh = uprightMesh(part.mesh, up);
+    return turned;
+}
+
+glm::dvec3 uprightRotation(const std::string& up) {
+    if (up == "z") return {-90, 0, 0};
+    if (up == "-z") return {90, 0, 0};
+    if (up == "-y") return {180, 0, 0};
+    if (up == "x") return {0, 0, 90};
+    if (up == "-x") return {0, 0, -90};
+    return glm::dvec3(0);
+}
+
+}  // namespace keyray::scene
