@@ -224,7 +224,7 @@ if(KEYRAY_BUILD_TESTS)
 
   add_executable(test_cli tests/cli/test_cli.cpp tests/cli/test_help.cpp tests/cli/test_scene_commands.cpp tests/cli/test_video.cpp
     tests/cli/test_turntable.cpp tests/cli/test_output_commands.cpp tests/cli/test_camera_commands.cpp)
-  target_link_libraries(test_cli PRIVATE keyray_cli GTest::gtest_main)
+  target_link_libraries(test_cli PRIVATE keyray_cli TinyGLTF::TinyGLTF assimp::assimp GTest::gtest_main)  # Assimp's exporter writes test models
   target_compile_definitions(test_cli PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 

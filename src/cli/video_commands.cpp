@@ -29,8 +29,8 @@ struct VideoCommandOptions {
 };
 
 struct TurntableCommandOptions {
-    std::string model, output = "output/turntable.mp4", resolution = "1280x720", sceneOut, up, hdri;
-    double seconds = 4, fps = 30;
+    std::string model, output = "output/turntable.mp4", resolution = "1280x720", sceneOut, up, hdri, animation;
+    double seconds = 0, fps = 30;
     int spp = 32;
     bool quiet = false;
 };
@@ -92,16 +92,19 @@ Command addVideo(CLI::App& app) {
 
 Command addTurntable(CLI::App& app) {
     auto o = std::make_shared<TurntableCommandOptions>();
-    CLI::App* command = app.add_subcommand("turntable", "Render a seamless 360-degree turntable video of a model (.obj, .bpt)");
-    command->add_option("model", o->model, "The model: .obj, or .bpt (Bezier patches)")->required();
+    CLI::App* command = app.add_subcommand("turntable", "Render a seamless 360-degree turntable video of a model (.obj, .bpt, .gltf, .glb, .fbx, .dae, .ply, .stl, ...)");
+    command->add_option("model", o->model, "The model: .obj, .bpt (Bezier patches), .gltf, .glb, or any format Assimp reads (.fbx, .dae, .ply, .stl, .3ds, ...)")->required();
     command->add_option("-o,--output", o->output, "The video (.mp4 or .gif); the frames go beside it")->capture_default_str();
-    command->add_option("--seconds", o->seconds, "Length of one turn")->check(CLI::Range(0.05, 3600.0))->capture_default_str();
+    command->add_option("--seconds", o->seconds, "Length of one turn (default: the model's animation's length when it has one, else 4)")
+        ->check(CLI::Range(0.05, 3600.0));
+    command->add_option("--animation", o->animation,
+                        "The model's clip that plays across the turn, by name, or none (default: the first; .fbx, .dae and the other Assimp formats)");
     command->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
     command->add_option("--resolution", o->resolution, "WIDTHxHEIGHT")->capture_default_str();
     command->add_option("--spp", o->spp, "Samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();
     command->add_option("--up", o->up,
                         "The model's up axis: x, y, z, -x, -y, -z (write --up=-z), or auto to guess it from the bounds "
-                        "(default: z for .bpt, y for .obj)")
+                        "(default: z for .bpt and .stl, y for the others)")
         ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
     command->add_option("--scene-out", o->sceneOut, "Also write the generated scene here, for editing");
     command->add_option("--hdri", o->hdri,
@@ -117,6 +120,7 @@ Command addTurntable(CLI::App& app) {
                 scene::TurntableOptions t;
                 t.model = fs::absolute(o->model).lexically_normal().string();
                 t.seconds = o->seconds;
+                t.animation = o->animation;
                 t.fps = o->fps;
                 t.width = size.width;
                 t.height = size.height;

@@ -2,7 +2,10 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/scene/assimp_import.hpp>
+#include <keyray/scene/gltf_import.hpp>
 #include <keyray/scene/mesh_files.hpp>
+#include <keyray/scene/snapshot.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -26,16 +29,38 @@ std::string num(double v) { return formatNumber(std::round(v * 1e6) / 1e6); }
 
 /// Bumped whenever the generated scene changes what a frame looks like, so that old frames are never
 /// taken for new ones (it is part of the frame folder's hash)
-constexpr int kGeneratorVersion = 2;
+constexpr int kGeneratorVersion = 3;
 
-/// Degrees about X, Y, Z (applied X, then Y, then Z, as the scene format does) that turn \p up to +Y
-glm::dvec3 uprightRotation(const std::string& up) {
-    if (up == "z") return {-90, 0, 0};
-    if (up == "-z") return {90, 0, 0};
-    if (up == "-y") return {180, 0, 0};
-    if (up == "x") return {0, 0, 90};
-    if (up == "-x") return {0, 0, -90};
-    return glm::dvec3(0);
+/// Times at which an imported model's animation is sampled for its bounds, besides the turn's ends
+constexpr int kBoundsSamples = 64;
+
+bool isGltf(const std::string& ext) { return ext == ".gltf" || ext == ".glb"; }
+
+/// The last key time of an imported model's channels: the length of what plays
+double animationLength(const std::vector<ObjectDesc>& objects) {
+    double last = 0;
+    for (const ObjectDesc& o : objects) {
+        if (!o.position.keys().empty()) last = std::max(last, o.position.keys().back().time);
+        if (!o.scale.keys().empty()) last = std::max(last, o.scale.keys().back().time);
+        if (o.orientation && !o.orientation->keys().empty()) last = std::max(last, o.orientation->keys().back().time);
+    }
+    return last;
+}
+
+/// The vertices of an imported model at \p samples + 1 times across [0, seconds]: its bounds over the turn
+std::shared_ptr<const MeshData> sampledVertices(const std::vector<ObjectDesc>& objects, double seconds, bool animated) {
+    SceneDesc scene;
+    scene.objects = objects;
+    auto cloud = std::make_shared<MeshData>();
+    const int samples = animated ? kBoundsSamples : 0;
+    for (int i = 0; i <= samples; ++i) {
+        const std::vector<glm::dmat4> world = worldTransforms(scene, samples ? seconds * i / samples : 0.0);
+        for (std::size_t k = 0; k < objects.size(); ++k)
+            if (const auto mesh = objects[k].shape.mesh())
+                for (const glm::vec3& p : mesh->positions) cloud->positions.push_back(glm::vec3(world[k] * glm::dvec4(glm::dvec3(p), 1)));
+    }
+    cloud->defaultColor = glm::dvec3(1);  // the file's own materials: the turntable sets none
+    return cloud;
 }
 
 glm::dmat4 rotationMatrix(const glm::dvec3& degrees) {
@@ -91,13 +116,26 @@ TurntableModel readTurntableModel(const TurntableOptions& o) {
     const std::string ext = lowerExtension(o.model);
     TurntableModel m;
     m.patches = ext == ".bpt";
-    if (!m.patches && ext != ".obj") throw Error(ErrorKind::Usage, o.model + ": unknown model format '" + ext + "' (use .obj or .bpt)");
+    m.imported = !m.patches && ext != ".obj";
+    if (m.imported && !isGltf(ext) && !isAssimpFormat(o.model))
+        throw Error(ErrorKind::Usage, o.model + ": unknown model format '" + ext + "' (use .obj, .bpt, .gltf, .glb or a format Assimp reads: .fbx, .dae, .ply, .stl, .3ds, ...)");
+    if (isGltf(ext) && !o.animation.empty())
+        throw Error(ErrorKind::Usage, "--animation: choosing a glTF file's animation is not supported yet (all of its animations play)");
     static const char* const kAxes[] = {"x", "y", "z", "-x", "-y", "-z"};
     const bool known = std::find(std::begin(kAxes), std::end(kAxes), o.up) != std::end(kAxes);
     if (!o.up.empty() && o.up != "auto" && !known)
         throw Error(ErrorKind::Usage, "--up: unknown axis '" + o.up + "' (use x, y, z, -x, -y, -z or auto)");
-    m.mesh = m.patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);
-    const std::string formatUp = m.patches ? "z" : "y";
+    m.seconds = o.seconds > 0 ? o.seconds : 4;
+    if (m.imported) {
+        const std::vector<ObjectDesc> objects = isGltf(ext) ? importGltf(o.model, "model", -1, 0) : importAssimp(o.model, "model", -1, 0, o.animation);
+        m.clipSeconds = animationLength(objects);
+        if (o.seconds <= 0 && m.clipSeconds > 0) m.seconds = m.clipSeconds;
+        m.mesh = sampledVertices(objects, m.seconds, m.clipSeconds > 0);
+        if (m.mesh->positions.empty()) throw Error(ErrorKind::Data, o.model + ": has no triangles");
+    } else {
+        m.mesh = m.patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);
+    }
+    const std::string formatUp = m.patches || ext == ".stl" ? "z" : "y";
     if (o.up == "auto") {
         m.up = guessUpAxis(*m.mesh, formatUp, m.upReason);
     } else if (known) {
@@ -105,7 +143,7 @@ TurntableModel readTurntableModel(const TurntableOptions& o) {
         m.upReason = "--up";
     } else {
         m.up = formatUp;
-        m.upReason = m.patches ? "the .bpt convention" : "the .obj convention";
+        m.upReason = "the " + ext + " convention";
     }
     return m;
 }
@@ -117,14 +155,14 @@ std::string turntableFolderName(const TurntableOptions& o, const TurntableModel&
     std::ostringstream settings;
     settings << "v" << kGeneratorVersion << "|" << std::filesystem::absolute(o.model).lexically_normal().string() << "|" << size << "|"
              << modified << "|" << o.width << "x" << o.height << "|" << num(o.fps) << "|" << num(o.seconds) << "|" << o.spp << "|"
-             << model.up << "|" << o.tessellation;
+             << model.up << "|" << o.tessellation << "|" << o.animation << "|" << num(model.seconds);
     if (!o.hdri.empty())
         settings << "|" << o.hdri << "|" << std::filesystem::file_size(o.hdri, ec) << "|"
                  << std::filesystem::last_write_time(o.hdri, ec).time_since_epoch().count();
     char hash[17];
     std::snprintf(hash, sizeof hash, "%08llx", static_cast<unsigned long long>(fnv1a(settings.str()) >> 32));
     return std::filesystem::path(o.model).stem().string() + "_" + std::to_string(o.width) + "x" + std::to_string(o.height) + "_" +
-           num(o.fps) + "fps_" + num(o.seconds) + "s_" + std::to_string(o.spp) + "spp_up" + model.up + "_" + hash;
+           num(o.fps) + "fps_" + num(model.seconds) + "s_" + std::to_string(o.spp) + "spp_up" + model.up + "_" + hash;
 }
 
 std::string turntableScene(const TurntableOptions& o) { return turntableScene(o, readTurntableModel(o)); }
@@ -159,7 +197,7 @@ std::string turntableScene(const TurntableOptions& o, const TurntableModel& mode
     const double distance = 1.06 * radius / std::sin(std::min(halfV, halfH));
     const double elevation = glm::radians(12.0);
     const glm::dvec3 camera = centre + distance * glm::dvec3(0, std::sin(elevation), -std::cos(elevation));
-    const int frames = std::max(1, int(std::lround(o.seconds * o.fps)));
+    const int frames = std::max(1, int(std::lround(model.seconds * o.fps)));
 
     // Three-point rig, in units of the model's size so the lighting looks the same at any scale
     auto around = [&](double azimuth, double up2, double dist) {
@@ -194,10 +232,16 @@ std::string turntableScene(const TurntableOptions& o, const TurntableModel& mode
       << "  - name: platform   # an empty: the turning pivot\n"
       << "    rotation: {interpolation: linear, keys: [[1, [0, 0, 0]], [" << frames + 1 << ", [0, 360, 0]]]}\n"
       << "  - name: model\n"
-      << "    parent: platform\n"
-      << "    shape: {type: " << (patches ? "bezier_patches" : "mesh") << ", file: \"" << o.model << "\""
-      << (patches ? ", tessellation: " + std::to_string(o.tessellation) : std::string(", smooth: 30")) << "}\n"
-      << (mesh->defaultColor ? "" : "    material: model\n")
+      << "    parent: platform\n";
+    if (model.imported) {
+        // The file's hierarchy, materials and clip (which plays from the turn's start)
+        y << "    model: " << (o.animation.empty() ? "\"" + o.model + "\"" : "{file: \"" + o.model + "\", animation: \"" + o.animation + "\"}") << "\n";
+    } else {
+        y << "    shape: {type: " << (patches ? "bezier_patches" : "mesh") << ", file: \"" << o.model << "\""
+          << (patches ? ", tessellation: " + std::to_string(o.tessellation) : std::string(", smooth: 30")) << "}\n"
+          << (mesh->defaultColor ? "" : "    material: model\n");
+    }
+    y
       << "    rotation: " << vec(rotation) << "\n"
       << "    position: " << vec(offset) << "\n"
       << "  - {name: ground, shape: {type: plane, size: " << num(2000 * radius) << "}, material: ground}\n";

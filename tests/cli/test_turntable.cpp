@@ -1,6 +1,8 @@
-// keyray turntable's up axis: every axis by name, and the guess of --up auto.
+// keyray turntable's up axis: every axis by name, and the guess of --up auto; every model format, and
+// an animated model's clip and bounds over the whole turn.
 
 #include "cli_runner.hpp"
+#include "../scene/assimp_scene.hpp"
 
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/mesh_files.hpp>
@@ -12,6 +14,7 @@
 #include <glm/vec4.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace keyray::cli {
@@ -162,6 +165,95 @@ TEST(TurntableHdri, TheCommandRendersWithTheMap) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(testing::readBytes(dir.file("p.yaml")).find("environment: {type: map, file: \"" + std::string(KEYRAY_SOURCE_DIR) + "/scenes/hdri/studio.exr\""),
               std::string::npos);
+}
+
+/// The highest world-space y of the model's vertices over the turn's frames
+double highestY(const scene::SceneDesc& desc) {
+    double high = -1e300;
+    for (int frame = desc.render.firstFrame; frame <= desc.render.lastFrame; ++frame) {
+        const auto world = scene::worldTransforms(desc, desc.render.timeOfFrame(frame));
+        for (std::size_t i = 0; i < desc.objects.size(); ++i)
+            if (const auto mesh = desc.objects[i].shape.mesh(); mesh && desc.objects[i].name.rfind("model/", 0) == 0)
+                for (const glm::vec3& p : mesh->positions) high = std::max(high, (world[i] * glm::dvec4(glm::dvec3(p), 1)).y);
+    }
+    return high;
+}
+
+TEST(TurntableFormats, AnAnimatedFbxPlaysItsClipAndIsFramedOverTheWholeTurn) {
+    TempFolder dir("turntable-fbx");
+    const std::string model = dir.file("wave.fbx");
+    test::writeAnimatedScene(model, "fbxa");
+    scene::TurntableOptions t;
+    t.model = model;
+    t.seconds = 0;  // the clip's length
+    t.fps = 4;
+    t.width = t.height = 8;
+    t.output = "frames/frame_####.png";
+    const scene::TurntableModel read = scene::readTurntableModel(t);
+    EXPECT_TRUE(read.imported);
+    EXPECT_NEAR(read.clipSeconds, 2, 1e-9);
+    EXPECT_NEAR(read.seconds, 2, 1e-9);
+    // The mover rises to y = 0.12 (base 5 + 4 + scale 3 x the triangle's 1, in centimetres) only at the end:
+    // the bounds hold it, though the first frame's top is at 0.06
+    double top = -1e300;
+    for (const glm::vec3& p : read.mesh->positions) top = std::max(top, double(p.y));
+    EXPECT_NEAR(top, 0.12, 1e-6);
+    const std::string yaml = scene::turntableScene(t, read);
+    EXPECT_NE(yaml.find("    model: \"" + model + "\"\n"), std::string::npos) << yaml;
+    const scene::SceneDesc desc = scene::parseScene(yaml, "turntable.yaml", "");
+    EXPECT_EQ(desc.render.lastFrame, 8);  // 2 s at 4 fps
+    EXPECT_GE(desc.findObject("model/mover#mesh"), 0);
+    // The camera's sphere holds the model in every frame: its top never leaves the framed height
+    const glm::dvec3 camera = desc.camera.position.value(0), centre = desc.camera.lookAt.value(0);
+    const double distance = glm::length(camera - centre), radius = distance * std::sin(glm::radians(15.0)) / 1.06;
+    EXPECT_LE(highestY(desc), centre.y + radius + 1e-9);
+    EXPECT_GT(highestY(desc), centre.y + 0.5 * radius);  // and it is framed tightly, not from a guess
+
+    // --animation none: a still model, the default 4 s turn
+    t.animation = "none";
+    const scene::TurntableModel still = scene::readTurntableModel(t);
+    EXPECT_EQ(still.clipSeconds, 0);
+    EXPECT_EQ(still.seconds, 4);
+    EXPECT_NE(scene::turntableScene(t, still).find("model: {file: \"" + model + "\", animation: \"none\"}"), std::string::npos);
+    t.animation = "Run";
+    try {
+        scene::readTurntableModel(t);
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_STREQ(e.what(), (model + ": has no animation 'Run' (it has 'Wave')").c_str());
+    }
+}
+
+TEST(TurntableFormats, EveryFormatGivesAScene) {
+    TempFolder dir("turntable-formats");
+    test::writeAnimatedScene(dir.file("wave.glb"), "glb2");
+    test::writeAnimatedScene(dir.file("wave.dae"), "collada");
+    dir.write("tri.stl", "solid t\nfacet normal 0 -1 0\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 0 2\n endloop\nendfacet\nendsolid t\n");
+    dir.write("tri.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+                         "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 2 0\n3 0 1 2\n");
+    for (const char* name : {"wave.glb", "wave.dae", "tri.stl", "tri.ply"}) {
+        scene::TurntableOptions t;
+        t.model = dir.file(name);
+        t.width = t.height = 8;
+        t.fps = 2;
+        t.output = "frames/frame_####.png";
+        const scene::TurntableModel read = scene::readTurntableModel(t);
+        EXPECT_EQ(read.up, std::string(name) == "tri.stl" ? "z" : "y") << name;  // STL's convention is Z up
+        const scene::SceneDesc desc = scene::parseScene(scene::turntableScene(t, read), "turntable.yaml", "");
+        EXPECT_GT(highestY(desc), 0) << name;
+    }
+    const auto r = runCli({"turntable", dir.file("model.xyz"), "-o", dir.file("p.gif")});
+    EXPECT_NE(r.code, 0);
+}
+
+TEST(TurntableFormats, TheCommandRendersAnFbx) {
+    TempFolder dir("turntable-fbx-render");
+    const std::string model = dir.file("wave.fbx");
+    test::writeAnimatedScene(model, "fbxa");
+    const auto r = runCli({"turntable", model, "-o", dir.file("w.gif"), "--fps", "2", "--resolution", "8x8", "--spp", "1"});
+    if (r.code == kExitUnavailable) GTEST_SKIP() << "ffmpeg not installed (apt-get install ffmpeg): " << r.err;
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("wrote " + dir.file("w.gif") + ": 4 frames"), std::string::npos) << r.err;  // the clip's 2 s at 2 fps
 }
 
 }  // namespace

@@ -12,11 +12,14 @@
 namespace keyray::scene {
 
 struct TurntableOptions {
-    std::string model;        ///< .obj or .bpt, absolute or relative to the scene's folder
+    std::string model;        ///< any model keyray reads (.obj, .bpt, .gltf, .glb, and Assimp's formats), absolute or relative to the scene's folder
+    /// Length of the turn; 0: the model's clip's length when it has one, else 4
     double seconds = 4, fps = 30;
+    /// The clip that plays across the turn (Assimp formats): empty the first, "none" none, else its name
+    std::string animation;
     int width = 1280, height = 720, spp = 32;
     /// The model's up axis: "x", "y", "z", "-x", "-y", "-z"; "auto" guesses from the bounds
-    /// (guessUpAxis); empty: z for .bpt (the format's), y for .obj
+    /// (guessUpAxis); empty: z for .bpt and .stl (the formats' convention), y for the others
     std::string up;
     std::string output;       ///< the frame pattern
     int tessellation = 16;
@@ -27,7 +30,12 @@ struct TurntableOptions {
 
 /// The model of a turntable, read once, and the up axis chosen for it.
 struct TurntableModel {
+    /// .obj and .bpt: the model's triangles; other formats: positions only, the model's vertices at every
+    /// sampled time of its animation (its bounds over the whole turn)
     std::shared_ptr<const MeshData> mesh;
+    bool imported = false;    ///< read as a hierarchy (`model:` in the scene), not as a mesh shape
+    double clipSeconds = 0;   ///< the length of the animation that plays (0: none)
+    double seconds = 4;       ///< the turn's length (TurntableOptions::seconds, or the clip's)
     bool patches = false;     ///< a .bpt model (tessellated)
     std::string up;           ///< "x", "y", "z", "-x", "-y" or "-z"
     std::string upReason;     ///< why: "--up", "the .obj convention", or the guess's evidence
@@ -44,7 +52,8 @@ struct TurntableModel {
 std::string guessUpAxis(const MeshData& mesh, const std::string& formatUp, std::string& reason);
 
 /// Reads the model (throws keyray::Error: Usage for an unknown format, or the reader's errors) and
-/// resolves its up axis (throws Usage for an unknown --up).
+/// resolves its up axis (throws Usage for an unknown --up). An imported model's animation is sampled at
+/// 64 times across the turn (and at its ends), and every sample's vertices make its bounds.
 TurntableModel readTurntableModel(const TurntableOptions& options);
 
 /// The name of the folder a turntable's frames go to, made of its settings so that two turntables of

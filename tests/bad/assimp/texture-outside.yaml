@@ -1,0 +1,3 @@
+keyray: 1
+objects:
+  - {name: m, model: texture-outside.dae}

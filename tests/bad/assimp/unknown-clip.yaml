@@ -1,0 +1,3 @@
+keyray: 1
+objects:
+  - {name: m, model: {file: wave.dae, animation: Run}}
