@@ -43,13 +43,14 @@ inline Prototype filePrototype(const std::shared_ptr<const MeshData>& loaded) {
 
 struct Mesh {
     static constexpr std::string_view kName = "mesh";
-    static constexpr std::string_view kDoc = "Triangles and polygons of a Wavefront OBJ file (its .mtl materials as pbr materials).";
+    static constexpr std::string_view kDoc =
+        "Triangles and polygons of a Wavefront OBJ file (its .mtl materials as pbr materials), or of any file Assimp reads (.ply, .stl, .fbx, .dae, ...).";
     static constexpr MeshSource kSource = MeshSource::Obj;
     std::string file;                   ///< resolved path (or a glTF mesh's name, for imported meshes)
     Smoothing smooth;                   ///< shading where the file gives no normals
     std::shared_ptr<const MeshData> mesh;  ///< the triangles, loaded (with `smooth` applied)
     static constexpr auto parameters() {
-        return std::make_tuple(ShapeParam<Mesh, std::string>{"file", ShapeParamType::File, &Mesh::file, "the .obj file", true},
+        return std::make_tuple(ShapeParam<Mesh, std::string>{"file", ShapeParamType::File, &Mesh::file, "the .obj file, or a file Assimp reads", true},
                                ShapeParam<Mesh, Smoothing>{"smooth", ShapeParamType::Smoothing, &Mesh::smooth,
                                                            "smooth normals where the file has none: true, false, or an auto-smooth angle in degrees"});
     }
