@@ -3,6 +3,7 @@
 #include <keyray/core/error.hpp>
 #include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
+#include <keyray/scene/deform.hpp>
 
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
@@ -16,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -384,6 +386,65 @@ std::shared_ptr<MeshData> meshOfNodes(const std::string& path, const aiScene& sc
     return mesh;
 }
 
+/// The skin of aiMesh \p index as a Deformer of \p base: its bones the joints (the objects of the nodes
+/// they name), their offset matrices (mesh from bone space at bind time, inverted) the inverse bind
+/// matrices, and per vertex its 4 strongest weights (8 where a vertex has more than 4), normalised.
+std::shared_ptr<const Deformer> skinOf(const std::string& path, const aiScene& scene, unsigned index, const std::shared_ptr<const MeshData>& base,
+                                       const std::map<std::string, int>& objectOfName, int space) {
+    const aiMesh& mesh = *scene.mMeshes[index];
+    const std::string what = "mesh " + std::to_string(index) + (mesh.mName.length ? " '" + escapeControl(mesh.mName.C_Str()) + "'" : std::string());
+    if (mesh.mNumBones > 65536) fail(path, what + ": more than 65536 bones");
+    auto skin = std::make_shared<Skin>();
+    std::vector<std::vector<std::pair<float, std::uint16_t>>> influences(mesh.mNumVertices);
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+        const aiBone* bone = mesh.mBones[b];
+        if (!bone) fail(path, what + ": bone " + std::to_string(b) + " is missing");
+        const std::string name = escapeControl(bone->mName.C_Str());
+        const auto joint = objectOfName.find(bone->mName.C_Str());
+        if (joint == objectOfName.end()) fail(path, what + ": bone '" + name + "' names no node");
+        const glm::dmat4 inverseBind = matrixOf(bone->mOffsetMatrix);
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(glm::dot(inverseBind[c], inverseBind[c]))) fail(path, what + ": bone '" + name + "': an offset matrix that is not finite");
+        skin->joints.push_back(joint->second);
+        skin->inverseBind.push_back(inverseBind);
+        for (unsigned w = 0; w < bone->mNumWeights; ++w) {
+            const aiVertexWeight& weight = bone->mWeights[w];
+            if (weight.mVertexId >= mesh.mNumVertices)
+                fail(path, what + ": bone '" + name + "' weighs vertex " + std::to_string(weight.mVertexId) + ", out of range");
+            if (!std::isfinite(weight.mWeight) || weight.mWeight < 0) fail(path, what + ": bone '" + name + "': a weight that is not a finite number >= 0");
+            if (weight.mWeight > 0) influences[weight.mVertexId].push_back({weight.mWeight, std::uint16_t(b)});
+        }
+    }
+    auto weights = std::make_shared<SkinWeights>();
+    weights->influences = 4;
+    for (const auto& list : influences)
+        if (list.size() > 4) weights->influences = 8;
+    const auto per = std::size_t(weights->influences);
+    weights->joints.assign(influences.size() * per, 0);
+    weights->weights.assign(influences.size() * per, 0.0f);
+    for (std::size_t v = 0; v < influences.size(); ++v) {
+        auto& list = influences[v];
+        std::stable_sort(list.begin(), list.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+        list.resize(std::min(list.size(), per));
+        float sum = 0;
+        for (const auto& [w, joint] : list) sum += w;
+        if (!(sum > 0)) {
+            weights->weights[v * per] = 1;  // no weight at all: it follows the first bone
+            continue;
+        }
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            weights->joints[v * per + k] = list[k].second;
+            weights->weights[v * per + k] = list[k].first / sum;
+        }
+    }
+    auto deformer = std::make_shared<Deformer>();
+    deformer->base = base;
+    deformer->skin = skin;
+    deformer->skinWeights = weights;
+    deformer->space = space;  // the joints place the mesh, in the import root's space
+    return deformer;
+}
+
 std::string nodeName(const aiNode& node, std::size_t index) {
     return node.mName.length ? escapeControl(node.mName.C_Str()) : "node" + std::to_string(index);
 }
@@ -452,6 +513,7 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
     std::map<unsigned, std::shared_ptr<const MeshData>> meshes;
     std::map<unsigned, MaterialDesc> materials;
     std::size_t nodeIndex = 0;
+    std::vector<std::pair<std::size_t, unsigned>> skinned;  // (object, aiMesh) of the meshes with bones
     auto trs = [&](ObjectDesc& o, const glm::dmat4& m, const std::string& node) {
         glm::dvec3 t(0), s(1), skew;
         glm::dvec4 perspective;
@@ -511,6 +573,7 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
                     materials[m] = material;
                 }
                 part.material = materials[m];
+                if (scene.mMeshes[index]->mNumBones > 0) skinned.push_back({objects.size(), index});
                 objects.push_back(std::move(part));
             }
             for (unsigned c = 0; c < node.mNumChildren; ++c)
@@ -520,6 +583,17 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
     } catch (const Error& e) {
         if (std::string(e.what()).rfind(path, 0) == 0) throw;
         fail(path, e.what());
+    }
+
+    // Skins, once the joints' objects are known (a skin is shared by the objects of one mesh)
+    std::map<unsigned, std::shared_ptr<const Deformer>> skins;
+    for (const auto& [object, index] : skinned) {
+        auto& deformer = skins[index];
+        if (!deformer) {
+            deformer = skinOf(path, scene, index, objects[object].shape.mesh(), objectOfName, parentIndex);
+            checkDeformer(*deformer, std::size_t(firstIndex) + objects.size(), path + ": mesh " + std::to_string(index));
+        }
+        objects[object].deformer = deformer;
     }
 
     // The clip: the first, none, or the one named

@@ -6,6 +6,7 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/scene/assimp_import.hpp>
+#include <keyray/scene/deform.hpp>
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/snapshot.hpp>
 
@@ -281,6 +282,31 @@ TEST_F(AssimpTest, BrokenFilesAreDataErrors) {
     const std::string nan = write("nan.stl", std::regex_replace(kStl, std::regex("vertex 1 0 0"), "vertex nan 0 0"));
     EXPECT_EQ(errorOf([&] { loadAssimpMesh(nan); }, &kind).rfind(nan + ": ", 0), 0u);
     EXPECT_EQ(kind, ErrorKind::Data);
+}
+
+TEST_F(AssimpTest, SkinnedVerticesFollowTheirBones) {
+    test::writeSkinnedScene(file("bend.dae"), "collada");
+    const SceneDesc s = scene("  - {name: leg, model: bend.dae, position: [10, 0, 0]}\n");
+    const int body = indexOf(s, "leg/body#mesh");
+    ASSERT_GE(body, 0);
+    const auto& deformer = s.objects[std::size_t(body)].deformer;
+    ASSERT_TRUE(deformer && deformer->skin);
+    EXPECT_EQ(deformer->skin->joints.size(), 2u);
+    EXPECT_EQ(deformer->space, 0);  // the importing object
+    const auto base = deformer->base;
+    for (double t : {0.0, 0.25, 0.5, 0.8, 1.0}) {
+        const std::vector<glm::dmat4> world = worldTransforms(s, t);
+        const DeformedMesh deformed = deformMesh(*deformer, world, t);
+        ASSERT_EQ(deformed.positions.size(), base->positions.size());
+        for (std::size_t v = 0; v < base->positions.size(); ++v) {
+            // Which of the written vertices this is (Assimp may reorder them)
+            int written = 0;
+            for (int k = 0; k < 4; ++k)
+                if (glm::length(glm::dvec3(base->positions[v]) - test::kSkinVertices[k]) < 1e-6) written = k;
+            const glm::dvec3 inWorld = glm::dvec3(world[0] * glm::dvec4(glm::dvec3(deformed.positions[v]), 1));
+            expectNear(inWorld, test::skinnedVertexAt(written, t) + glm::dvec3(10, 0, 0), 1e-5, "vertex " + std::to_string(written) + " t=" + std::to_string(t));
+        }
+    }
 }
 
 TEST(AssimpFormats, WhichExtensionsGoToAssimp) {
