@@ -13,7 +13,7 @@ build=${1:?usage: scripts/fuzz.sh BUILD SECONDS [TARGET...]}
 seconds=${2:?usage: scripts/fuzz.sh BUILD SECONDS [TARGET...]}
 shift 2
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene fuzz_obj fuzz_bpt fuzz_gltf fuzz_frames fuzz_compare)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene fuzz_obj fuzz_bpt fuzz_gltf fuzz_assimp fuzz_frames fuzz_compare)
 
 # Seeds of a target: the inputs of tests/bad/ of its kind, and the project's own files of that kind
 seeds() {
@@ -22,6 +22,7 @@ seeds() {
     fuzz_obj) ls tests/bad/obj/*.obj tests/scene/data/*.obj ;;
     fuzz_bpt) ls tests/bad/bpt/*.bpt tests/scene/data/*.bpt scenes/teapot.bpt ;;
     fuzz_gltf) ls tests/bad/gltf/*.gltf fuzz/seeds/*.gltf ;;
+    fuzz_assimp) ls tests/bad/assimp/*.{fbx,dae,ply,stl} fuzz/seeds/*.{fbx,dae,ply,stl} ;;
     fuzz_frames) ls fuzz/seeds/*.frames ;;
     fuzz_compare) ls fuzz/seeds/*.compare ;;
   esac 2>/dev/null || true
@@ -30,6 +31,8 @@ seeds() {
 # Sanitizer findings end the run with a report; leaks are findings too
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Assimp's own leaks when it refuses a file are not keyray's (cmake/lsan-assimp.supp)
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan-assimp.supp}
 # One target's run; returns 1 on a finding
 run_target() {
   local target=$1

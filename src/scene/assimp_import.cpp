@@ -25,6 +25,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <vector>
 
 namespace keyray::scene {
 namespace {
@@ -89,15 +90,29 @@ void checkComplete(const std::string& path) {
         return;
     }
     const std::size_t header = text.find("end_header");
-    if (text.rfind("ply", 0) != 0 || header == std::string::npos || text.find("format ascii") > header) return;  // Assimp's own checks
+    if (text.rfind("ply", 0) != 0) return;  // Assimp's own checks
+    if (header == std::string::npos) fail(path, "a PLY file without 'end_header'");
+    // Every header line is one the format knows: a malformed one made Assimp 5.2 loop for ever (fuzz_assimp)
     std::istringstream lines(text.substr(0, header));
     std::size_t declared = 0;
+    long number = 0;
     for (std::string line; std::getline(lines, line);) {
+        ++number;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
         std::istringstream words(line);
-        std::string keyword, name;
+        std::string keyword;
+        words >> keyword;
         double count = 0;
-        if (words >> keyword >> name >> count && keyword == "element" && count > 0) declared += std::size_t(std::min(count, 1e15));
+        std::vector<std::string> rest;
+        for (std::string w; words >> w;) rest.push_back(w);
+        // property TYPE NAME, or property list COUNT_TYPE TYPE NAME: an extra word made Debian's Assimp abort (an ai_assert)
+        const bool property = keyword == "property" && (rest.size() == 2 || (rest.size() == 4 && rest[0] == "list"));
+        const bool element = keyword == "element" && rest.size() == 2 && std::istringstream(rest[1]) >> count && count >= 0;
+        const bool known = (number == 1 && line == "ply") || keyword == "format" || keyword == "comment" || keyword == "obj_info" || property || element;
+        if (!known) fail(path + ":" + std::to_string(number), "expected a PLY header line (format, element, property, comment), got " + excerpt(line));
+        if (keyword == "element") declared += std::size_t(std::min(count, 1e15));
     }
+    if (text.find("format ascii") > header) return;  // binary: Assimp checks the sizes
     std::size_t present = 0;
     std::istringstream body(text.substr(text.find('\n', header) == std::string::npos ? text.size() : text.find('\n', header) + 1));
     for (std::string line; std::getline(body, line);)
