@@ -146,8 +146,9 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
                   p.areaCdf.size() * sizeof(float);
     }
     const std::size_t pixels = std::size_t(renderer.width()) * std::size_t(renderer.height());
-    // The accumulation buffer, and the float image written from it (at most 14 channels: RGBA, Z, N, albedo, variance)
-    const std::size_t film = pixels * (sizeof(render::Pixel) + 14 * sizeof(float));
+    // The accumulation buffer, and the float image written from it (at most RGBA, Z, N, albedo, motion,
+    // variance and the noisy beauty)
+    const std::size_t film = pixels * (sizeof(render::Pixel) + std::size_t(render::Film::kAovChannels + 3) * sizeof(float));
     out << "memory: geometry " << byteSize(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
         << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with Embree (device and BVHs) added " << byteSize(built)
         << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height() << ")";

@@ -51,8 +51,8 @@ OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised)
     spec.channelnames = {"R", "G", "B", "A"};
     spec.alpha_channel = 3;
     if (aovs) {
-        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R", "variance.G", "variance.B", "motion.X",
-                                 "motion.Y"})
+        for (const char* name : {"Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "motion.X", "motion.Y", "variance.R", "variance.G",
+                                 "variance.B"})  // the order an EXR reads back in: layers alphabetical
             spec.channelnames.push_back(name);
         spec.z_channel = 4;
     }
@@ -80,11 +80,11 @@ OIIO::ImageBuf Film::exrImage(bool aovs, const std::vector<glm::vec3>* denoised)
                 for (int i = 0; i < 3; ++i) {
                     values[std::size_t(5 + i)] = normal[i];
                     values[std::size_t(8 + i)] = albedo[i];
-                    values[std::size_t(11 + i)] = std::min(variance[i], kHalfMax);
+                    values[std::size_t(13 + i)] = std::min(variance[i], kHalfMax);
                 }
                 const glm::vec2 motion = motionAt(x, y) && p.coverage > 0 ? *motionAt(x, y) / float(p.coverage) : glm::vec2(0);
-                values[14] = std::clamp(motion.x, -kHalfMax, kHalfMax);
-                values[15] = std::clamp(motion.y, -kHalfMax, kHalfMax);
+                values[11] = std::clamp(motion.x, -kHalfMax, kHalfMax);
+                values[12] = std::clamp(motion.y, -kHalfMax, kHalfMax);
             }
             if (denoised)
                 for (int i = 0; i < 3; ++i) values[std::size_t(channels - 3 + i)] = std::min(noisy[i], kHalfMax);

@@ -245,7 +245,7 @@ TEST(DenoiseCommand, DenoisesAnExrSequenceWithItsNeighbours) {
     EXPECT_NE(run.out.find("\n2,3,"), std::string::npos) << run.out;
     EXPECT_NE(run.err.find("denoised frame 3 (2 frames): "), std::string::npos) << run.err;
     const OIIO::ImageBuf out = readImage(dir.file("d_2.exr"));
-    EXPECT_EQ(out.spec().nchannels, 17);
+    EXPECT_EQ(out.spec().nchannels, 19);  // the 16 of --aovs and noisy.R/G/B
     for (const char* name : {"R", "noisy.R", "noisy.B", "variance.G", "albedo.R", "Z"}) EXPECT_GE(out.spec().channelindex(name), 0) << name;
     ASSERT_EQ(runCli({"denoise", dir.file("f_#.exr"), "-o", dir.file("p_#.png"), "--window", "0", "--view", "khronos-neutral", "--quiet"}).code, 0);
     EXPECT_EQ(readImage(dir.file("p_3.png")).spec().nchannels, 3);

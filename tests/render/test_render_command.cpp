@@ -142,8 +142,8 @@ TEST(RenderCommand, ExrWithAovs) {
     EXPECT_EQ(file->spec().channelformat(0), OIIO::TypeDesc::HALF);
     EXPECT_EQ(file->spec().channelformat(4), OIIO::TypeDesc::FLOAT);  // depth
     EXPECT_EQ(spec.channelnames,
-              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "variance.R",
-                                        "variance.G", "variance.B", "motion.X", "motion.Y"}));
+              (std::vector<std::string>{"R", "G", "B", "A", "Z", "N.X", "N.Y", "N.Z", "albedo.R", "albedo.G", "albedo.B", "motion.X",
+                                        "motion.Y", "variance.R", "variance.G", "variance.B"}));
     // The centre pixel hits the scene: alpha 1, finite depth, unit normal
     float p[14];
     image.getpixel(24, 16, p, 14);
