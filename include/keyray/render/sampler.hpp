@@ -84,13 +84,28 @@ struct SecondDimension {
 };
 inline constexpr SecondDimension kSecondDimension{};
 
+/// The second dimension's matrix-vector product by bytes of the index: entry [k][b] is the xor of the
+/// columns 8k..8k+7 that byte value b selects (the bit loop over a 24-bit Morton index was a fifth of a
+/// simple frame's time).
+struct SecondDimensionBytes {
+    std::uint32_t table[4][256] = {};
+    constexpr SecondDimensionBytes() {
+        for (int k = 0; k < 4; ++k)
+            for (int b = 0; b < 256; ++b) {
+                std::uint32_t v = 0;
+                for (int i = 0; i < 8; ++i)
+                    if (b & (1 << i)) v ^= kSecondDimension.columns[8 * k + i];
+                table[k][b] = v;
+            }
+    }
+};
+inline constexpr SecondDimensionBytes kSecondDimensionBytes{};
+
 /// The unscrambled 32-bit Sobol value of point \p index in dimension 0 or 1.
 constexpr std::uint32_t value(std::uint32_t index, int dimension) {
     if (dimension == 0) return reverseBits32(index);
-    std::uint32_t v = 0;
-    for (int i = 0; index != 0; index >>= 1, ++i)
-        if (index & 1u) v ^= kSecondDimension.columns[i];
-    return v;
+    const auto& t = kSecondDimensionBytes.table;
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][index >> 24];
 }
 
 /// Hash-based Owen scrambling (Burley 2020's nested uniform scramble, pbrt-v4's FastOwenScrambler):
