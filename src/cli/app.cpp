@@ -9,6 +9,8 @@
 #include <keyray/core/text.hpp>
 #include <keyray/core/version.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <exception>
 #include <filesystem>
@@ -84,6 +86,19 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         addDenoise(app),
         addHelp(app),
     };
+
+    // CLI11's range checks let NaN through (every comparison with it is false: `--scale nan` wrote a
+    // 1x1 frame): every number option of every command must be finite
+    const CLI::Validator finite(
+        [](std::string& text) {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && !std::isfinite(value) ? "expected a finite number, got " + text : std::string();
+        },
+        "");
+    for (const Command& command : commands)
+        for (CLI::Option* option : command.app->get_options())
+            if (option->get_type_name().rfind("FLOAT", 0) == 0) option->check(finite);
 
     // CLI11 reports an unknown subcommand only as "a subcommand is required": name it instead
     const auto isCommand = [&](const char* name) {

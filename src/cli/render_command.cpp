@@ -576,7 +576,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         records.push_back(record);
         ++rendered;
         dropped += stats.droppedSamples;
-        total.update.updateSeconds += stats.update.updateSeconds;
+        total.update.updateSeconds += stats.evaluateSeconds + stats.update.updateSeconds;  // as the frame rows count it
         total.update.commitSeconds += stats.update.commitSeconds;
         total.renderSeconds += stats.renderSeconds;
         total.rays += stats.rays;
@@ -599,7 +599,7 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     if (options.stats && rendered > 0)
         out << "total," << total.update.updateSeconds * 1e3 << ',' << total.update.commitSeconds * 1e3 << ','
             << total.renderSeconds << ',' << total.rays.camera << ',' << total.rays.bounce << ',' << total.rays.shadow << ','
-            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << ",,,"  // embree_mib, moving, motion_steps: per frame only
+            << double(total.rays.total()) / total.renderSeconds / 1e6 << ',' << summary.writeSeconds * 1e3 << ",,,,"  // embree_mib, moving, motion_steps: per frame only
             << meanSpp(total.samples, settings) / double(rendered) << '\n';
     if (dropped > 0 && !options.quiet)
         err << "keyray: warning: " << count(std::size_t(dropped), "NaN or infinite sample was", "NaN or infinite samples were") << " dropped\n";

@@ -112,7 +112,7 @@ Command addTurntable(CLI::App& app) {
     command->add_option("--seconds", o->seconds, "Length of one turn (default: the model's animation's length when it has one, else 4)")
         ->check(CLI::Range(0.05, 3600.0));
     command->add_option("--animation", o->animation,
-                        "The model's clip that plays across the turn, by name, or none (default: the first; .fbx, .dae and the other Assimp formats)");
+                        "The model's clip that plays across the turn, by name (or a glTF clip's index), or none (default: the first)");
     command->add_option("--fps", o->fps, "Frames per second")->check(CLI::Range(1.0, 240.0))->capture_default_str();
     command->add_option("--resolution", o->resolution, "WIDTHxHEIGHT")->capture_default_str();
     command->add_option("--spp", o->spp, "Samples per pixel")->check(CLI::Range(1, 1 << 16))->capture_default_str();

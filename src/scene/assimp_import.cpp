@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -120,6 +121,25 @@ void checkComplete(const std::string& path) {
     if (present < declared)
         fail(path, "its header declares " + std::to_string(declared) + " elements, but only " + std::to_string(present) + " lines follow it: cut short?");
 }
+
+}  // namespace
+}  // namespace keyray::scene
+
+// Debian's Assimp is built with its internal checks on (ASSIMP_BUILD_DEBUG): a failed one called
+// aiAssertViolation, which aborted the process (a PLY whose face lines leave out the vertex count
+// aborted in TriangulateProcess, exit 134). The library calls it through its PLT, so this definition in
+// keyray takes its place: the check becomes an exception, which ReadFile's caller below turns into the
+// file's "cannot be read" error (exit 65).
+namespace Assimp {
+void aiAssertViolation(const char* failedExpression, const char* file, int line);
+void aiAssertViolation(const char* failedExpression, const char* file, int line) {
+    throw std::runtime_error(std::string("an internal check failed (") + failedExpression + ", " +
+                             std::filesystem::path(file).filename().string() + ":" + std::to_string(line) + ")");
+}
+}  // namespace Assimp
+
+namespace keyray::scene {
+namespace {
 
 /// The file read by Assimp, triangulated, with points and lines dropped, identical vertices joined, UVs
 /// flipped to glTF's convention and the result validated; normals generated where the file has none
