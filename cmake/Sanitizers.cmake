@@ -68,7 +68,7 @@ if(KEYRAY_SANITIZERS)
     # library, reported at every renderer with textures' end); keyray's code has no such delete
     keyray_default_env(ASAN_OPTIONS "detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1:detect_stack_use_after_return=1:new_delete_type_mismatch=0")
     # Assimp's own leaks when it refuses a file (cmake/lsan-assimp.supp)
-    keyray_default_env(LSAN_OPTIONS "suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan-assimp.supp")
+    keyray_default_env(LSAN_OPTIONS "suppressions=${PROJECT_SOURCE_DIR}/cmake/lsan-assimp.supp:print_suppressions=0")
   endif()
   if("undefined" IN_LIST KEYRAY_SANITIZERS)
     keyray_default_env(UBSAN_OPTIONS "print_stacktrace=1:halt_on_error=1:abort_on_error=1")

@@ -32,7 +32,7 @@ seeds() {
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:halt_on_error=1:strict_string_checks=1:check_initialization_order=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # Assimp's own leaks when it refuses a file are not keyray's (cmake/lsan-assimp.supp)
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan-assimp.supp}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/cmake/lsan-assimp.supp:print_suppressions=0}
 # One target's run; returns 1 on a finding
 run_target() {
   local target=$1
