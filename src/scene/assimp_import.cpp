@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <fstream>
 #include <iterator>
@@ -93,6 +94,8 @@ void checkComplete(const std::string& path) {
     const std::size_t header = text.find("end_header");
     if (text.rfind("ply", 0) != 0) return;  // Assimp's own checks
     if (header == std::string::npos) fail(path, "a PLY file without 'end_header'");
+    if (header + 10 < text.size() && text[header + 10] != '\n' && text[header + 10] != '\r')
+        fail(path, "a PLY file whose 'end_header' is not a line of its own");
     // Every header line is one the format knows: a malformed one made Assimp 5.2 loop for ever (fuzz_assimp)
     std::istringstream lines(text.substr(0, header));
     std::size_t declared = 0;
@@ -107,7 +110,12 @@ void checkComplete(const std::string& path) {
         std::vector<std::string> rest;
         for (std::string w; words >> w;) rest.push_back(w);
         // property TYPE NAME, or property list COUNT_TYPE TYPE NAME: an extra word made Debian's Assimp abort (an ai_assert)
-        const bool property = keyword == "property" && (rest.size() == 2 || (rest.size() == 4 && rest[0] == "list"));
+        // ... and of a type PLY has: an unknown one (a cut "floa") made Assimp 5.2 loop for ever (fuzz_assimp)
+        static const std::set<std::string> kTypes = {"char",  "uchar",  "short", "ushort", "int",    "uint",   "float",  "double",
+                                                     "int8",  "uint8",  "int16", "uint16", "int32",  "uint32", "float32", "float64"};
+        const auto typed = [&](std::size_t i) { return kTypes.count(rest[i]) > 0; };
+        const bool property = keyword == "property" &&
+                              ((rest.size() == 2 && typed(0)) || (rest.size() == 4 && rest[0] == "list" && typed(1) && typed(2)));
         const bool element = keyword == "element" && rest.size() == 2 && std::istringstream(rest[1]) >> count && count >= 0;
         const bool known = (number == 1 && line == "ply") || keyword == "format" || keyword == "comment" || keyword == "obj_info" || property || element;
         if (!known) fail(path + ":" + std::to_string(number), "expected a PLY header line (format, element, property, comment), got " + excerpt(line));
