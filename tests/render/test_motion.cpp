@@ -8,6 +8,8 @@
 #include <keyray/render/renderer.hpp>
 #include <keyray/scene/loader.hpp>
 
+#include "morphing_squares.hpp"
+
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -335,29 +337,7 @@ TEST(MotionBlur, RaysAtShutterTimesMeetObjectsWhereTheChannelsPutThem) {
 
 TEST(DeformationBlur, RaysAtShutterTimesMeetTheMeshAsItDeforms) {
     // A unit square at z = 0 whose one morph target lifts it by 1 along z, weight 0 at 0 s and 1 at 1 s
-    auto base = std::make_shared<shapes::MeshData>();
-    base->positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
-    base->normals.assign(4, glm::vec3(0, 0, -1));
-    base->indices = {0, 2, 1, 0, 3, 2};
-    auto morph = std::make_shared<scene::MorphTargets>();
-    morph->targets.push_back({std::vector<glm::vec3>(4, glm::vec3(0, 0, 1)), {}, {}});
-    morph->defaultWeights = {0};
-    auto deformer = std::make_shared<scene::Deformer>();
-    deformer->base = base;
-    deformer->morph = morph;
-    std::vector<anim::Key<double>> keys(2);
-    keys[1].time = keys[1].value = 1;
-    deformer->weights.emplace_back(keys, anim::ChannelOptions{anim::Interpolation::Linear});
-    scene::SceneDesc s;
-    s.render.fps = 1;
-    shapes::Mesh mesh;
-    mesh.file = "square";
-    mesh.mesh = base;
-    scene::ObjectDesc o;
-    o.name = "square";
-    o.shape.kind = mesh;
-    o.deformer = deformer;
-    s.objects.push_back(o);
+    const scene::SceneDesc s = testing::morphingSquares(1, 1);
 
     EmbreeDevice device;
     RenderScene scene(s, device);
