@@ -110,10 +110,13 @@ std::vector<CameraClearanceProblem> checkCameraClearance(const SceneDesc& scene,
     std::vector<std::optional<ShapeVolume>> volumes(count);
     for (std::size_t i = 0; i < count; ++i) volumes[i] = volumeOf(scene.objects[i].shape);
     std::vector<std::vector<std::pair<int, int>>> inside(count), near(count);
-    // Every frame, within a budget of 20 million object evaluations (about a second); a longer range is
-    // checked at evenly spaced frames (frames: [1, 100000000] took 36 s per object)
+    if (std::none_of(volumes.begin(), volumes.end(), [](const auto& v) { return v.has_value(); })) return {};
+    // Every frame, within a budget of 2 million evaluations of an object, a light or the camera (about
+    // 0.1 s); a longer range is checked at evenly spaced frames (frames: [1, 100000000] took 36 s per
+    // object, and an empty scene with frames: [1, 94967298] 15 s under the fuzzing sanitizers)
     const long span = long(scene.render.lastFrame) - long(scene.render.firstFrame) + 1;
-    const long budget = std::max(100L, long(2e7 / double(std::max<std::size_t>(count, 1))));
+    const double perFrame = double(count + scene.lights.size() + 1);
+    const long budget = std::max(100L, long(2e6 / perFrame));
     const long step = span <= budget ? 1 : (span + budget - 1) / budget;
     for (long f = scene.render.firstFrame; f <= scene.render.lastFrame; f += step) {
         const int frame = int(f);

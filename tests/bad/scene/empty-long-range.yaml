@@ -1,0 +1,2 @@
+keyray: 1
+render: {frames: [1, 94967298]}
