@@ -17,12 +17,12 @@ W=${res%x*} H=${res#*x} frame=24
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 source bench/cycles_common.sh
-anim=($(showcase_animation "$keyray" scenes/showcase.yaml $frame))
+read -r -a anim <<<"$(showcase_animation "$keyray" scenes/showcase.yaml $frame)"
 ratio() { awk -v k="$1" -v c="$2" 'BEGIN { split(k, a); split(c, b); for (i = 1; i <= 3; i++) printf "%.3f ", (b[i] > 0 ? a[i] / b[i] : 0) }'; }
 printf "%-6s %-26s %-26s %-20s %s\n" light "keyray mean R G B" "Cycles mean R G B" "keyray / Cycles" "the same, clamped at 2"
 for light in $lights; do
   keep=$light
-  [ $light = all ] && keep=key,spot,panel,orb,sky
+  [ "$light" = all ] && keep=key,spot,panel,orb,sky
   # keyray: the showcase with every other light off (its file is written next to the scene, whose
   # relative paths it keeps)
   python3 - scenes/showcase.yaml "scenes/.calibrate_$light.yaml" "$keep" <<'PY'

@@ -71,12 +71,16 @@ cycles_render() {
        END { if (s == "") exit 1; print s, t }' "$log"
 }
 best() {  # CMD...: runs it REPEAT times, prints the output of the fastest (by its second field)
-  local best_line= line
+  local best_line='' line
   for _ in $(seq "$repeat"); do
     line=$("$@")
     if [ -z "$best_line" ] || awk -v a="$line" -v b="$best_line" 'BEGIN { split(a, x, " "); split(b, y, " "); exit !(x[2] < y[2]) }'; then best_line=$line; fi
   done
   echo "$best_line"
+}
+same_picture() {  # KEYRAY_REFERENCE CYCLES_REFERENCE
+  echo "-- the same picture? references' mean R G B: keyray $(means "$1"), Cycles $(means "$2");" \
+    "relMSE of keyray's against Cycles': $(relmse "$1" "$2")"
 }
 # For Cycles "seconds" is its sampling time, the first field of cycles_render: reorder for best()
 cycles_timed() { local r; r=$(cycles_render "$@"); echo "$(echo "$r" | cut -d' ' -f2) $(echo "$r" | cut -d' ' -f1)"; }
@@ -88,10 +92,7 @@ if [ "$only" != showcase ]; then
   kref=$out/turntable_keyray_ref_$ref_spp.exr cref=$out/turntable_cycles_ref_$ref_spp.exr
   if need "$kref"; then keyray_render $tt 1 "$ref_spp" 99 "$kref" >/dev/null; fi
   if need "$cref"; then cycles_render blender_cycles_turntable.py "$cref" "$ref_spp" "$W" "$H" 1 "$threads" 99 >/dev/null; fi
-  read -r kr kg kb <<<"$(means "$kref")"
-  read -r cr cg cb <<<"$(means "$cref")"
-  echo "-- the same picture? references' mean R G B: keyray $kr $kg $kb, Cycles $cr $cg $cb;" \
-    "relMSE of keyray's against Cycles': $(relmse "$kref" "$cref")"
+  same_picture "$kref" "$cref"
   for spp in $spps; do
     f=$out/turntable_keyray_$spp.exr
     read -r m s <<<"$(best keyray_render $tt 1 "$spp" "$seed" "$f")"
@@ -105,16 +106,13 @@ fi
 if [ "$only" != turntable ]; then
   sh=scenes/showcase.yaml frame=24
   kfire=(--clamp-indirect 10 --filter-glossy 0.3) cfire=(10 1.0)
-  anim=($(showcase_animation "$keyray" $sh $frame))
+  read -r -a anim <<<"$(showcase_animation "$keyray" $sh $frame)"
   kref=$out/showcase_keyray_ref_$ref_spp.exr cref=$out/showcase_cycles_ref_$ref_spp.exr
   if need "$kref"; then keyray_render $sh $frame "$ref_spp" 99 "$kref" "${kfire[@]}" >/dev/null; fi
   if need "$cref"; then
     cycles_render blender_cycles_showcase.py "$cref" "$ref_spp" "$W" "$H" "$threads" 99 0 0 "${cfire[@]}" "${anim[@]}" >/dev/null
   fi
-  read -r kr kg kb <<<"$(means "$kref")"
-  read -r cr cg cb <<<"$(means "$cref")"
-  echo "-- the same picture? references' mean R G B: keyray $kr $kg $kb, Cycles $cr $cg $cb;" \
-    "relMSE of keyray's against Cycles': $(relmse "$kref" "$cref")"
+  same_picture "$kref" "$cref"
   for t in $thresholds; do
     f=$out/showcase_keyray_$t.exr
     read -r m s <<<"$(best keyray_render $sh $frame "$ceiling" "$seed" "$f" "${kfire[@]}" --noise-threshold "$t" --aovs)"
