@@ -170,6 +170,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_assimp.cpp
     tests/scene/test_gltf_deform.cpp
     tests/scene/test_gltf_strict.cpp
+    tests/scene/test_gltf_lights_cameras.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp
     tests/scene/test_textures.cpp
@@ -193,7 +194,8 @@ if(KEYRAY_BUILD_TESTS)
     tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp
     tests/render/test_denoise.cpp
     tests/render/test_motion.cpp
-    tests/render/test_deform.cpp)
+    tests/render/test_deform.cpp
+    tests/render/test_gltf_lights.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)

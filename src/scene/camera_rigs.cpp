@@ -1,5 +1,7 @@
 #include <keyray/scene/camera_rigs.hpp>
 
+#include <keyray/core/math.hpp>
+
 #include <glm/geometric.hpp>
 #include <glm/gtc/constants.hpp>
 
@@ -150,7 +152,13 @@ RigPose evaluateRig(const SceneDesc& scene, const std::vector<glm::dmat4>& world
     auto objectPosition = [&](int index) { return glm::dvec3(world[std::size_t(index)][3]); };
     RigPose pose;
     pose.up = c.up.value(time);
-    if (c.rig == CameraRig::Orbit) {
+    if (c.rig == CameraRig::Gltf) {
+        // A glTF camera node: at its origin, looking down its -Z with its +Y up (the target one unit ahead)
+        const glm::dmat4& worldFromCamera = world[std::size_t(c.gltfObject)];
+        pose.position = glm::dvec3(worldFromCamera[3]);
+        pose.target = pose.position + safeNormalize(-glm::dvec3(worldFromCamera[2]), glm::dvec3(0, 0, -1));
+        pose.up = glm::dvec3(worldFromCamera[1]);
+    } else if (c.rig == CameraRig::Orbit) {
         const OrbitRig& o = c.orbit;
         const glm::dvec3 centre = o.centerObject >= 0 ? objectPosition(o.centerObject) : o.center.value(time);
         const double angle = glm::radians(o.startAngle.value(time) + 360.0 * o.turns.value(time) * rangeProgress(scene.render, frame));

@@ -141,8 +141,11 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
         out.push_back(worldPosition(scene, i, prefix + "world_position"));
     }
 
-    for (const LightDesc& light : scene.lights)
+    for (const LightDesc& light : scene.lights) {
         std::visit([&](const auto& kind) { addParams(out, "lights." + light.name + ".", kind); }, light.kind);
+        // A light carried by an object (glTF): its parameters are in that object's space
+        if (light.object >= 0) out.push_back(worldPosition(scene, std::size_t(light.object), "lights." + light.name + ".world_position"));
+    }
 
     std::visit([&](const auto& kind) { addParams(out, "environment.", kind); }, scene.environment.kind);
     return out;

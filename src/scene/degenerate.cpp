@@ -56,7 +56,8 @@ std::vector<std::string> degenerateSceneWarnings(const SceneDesc& scene) {
     std::vector<std::string> out;
     const RenderSettings& r = scene.render;
     // The camera: every object's world transform per frame only when the camera follows an object
-    const bool followsObject = scene.camera.lookAtObject >= 0 || (scene.camera.rig == CameraRig::Orbit && scene.camera.orbit.centerObject >= 0);
+    const bool followsObject = scene.camera.lookAtObject >= 0 || (scene.camera.rig == CameraRig::Orbit && scene.camera.orbit.centerObject >= 0) ||
+                               scene.camera.rig == CameraRig::Gltf;
     const std::vector<int> frames = sampleFrames(r, followsObject && scene.objects.size() > 1000 ? 200 : 2000);
     std::vector<RigPose> poses;
     const CameraDesc& c = scene.camera;

@@ -1,6 +1,7 @@
 #include <keyray/scene/gltf_import.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/core/math.hpp>
 #include <keyray/core/paths.hpp>
 
 #include <tiny_gltf.h>
@@ -18,6 +19,7 @@
 #include <iterator>
 #include <optional>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 namespace keyray::scene {
@@ -686,7 +688,7 @@ std::string shortMessage(const std::string& message) {
 /// The extensions keyray reads (the others are ignored, with one warning each, or refused when required)
 const std::vector<std::string>& supportedExtensions() {
     static const std::vector<std::string> names{"KHR_materials_emissive_strength", "KHR_materials_transmission", "KHR_materials_ior",
-                                                "KHR_texture_transform", "KHR_mesh_quantization"};
+                                                "KHR_texture_transform", "KHR_mesh_quantization", "KHR_lights_punctual"};
     return names;
 }
 
@@ -782,10 +784,143 @@ int chooseClip(const std::string& path, const tinygltf::Model& model, const std:
     fail(path, "no animation '" + wanted + "' (" + (names.empty() ? "the file has none" : "it has " + names) + ")");
 }
 
+/// Lumens per watt: the candela's definition (monochromatic 555 nm light), and what Blender's glTF importer
+/// divides by in its default, physically based mode
+constexpr double kLumensPerWatt = 683;
+
+/// A number of a glTF file as text: an integer as one, else as it is
+std::string numberText(double v) {
+    if (v == std::floor(v) && std::fabs(v) < 1e15) return std::to_string(std::int64_t(v));
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+/// The light node \p n carries (its extensions.KHR_lights_punctual.light), or -1 when it carries none
+int nodeLight(const std::string& path, const tinygltf::Model& model, std::size_t n) {
+    const auto found = model.nodes[n].extensions.find("KHR_lights_punctual");
+    if (found == model.nodes[n].extensions.end()) return -1;
+    const std::string where = "nodes[" + std::to_string(n) + "].extensions.KHR_lights_punctual.light";
+    const tinygltf::Value& extension = found->second;
+    if (!extension.IsObject() || !extension.Has("light") || !extension.Get("light").IsNumber()) fail(path, where + ": expected the index of a light");
+    const double index = extension.Get("light").GetNumberAsDouble();
+    if (!(index >= 0 && index < double(model.lights.size()) && index == std::floor(index)))
+        fail(path, where + ": light " + numberText(index) + " does not exist (the file has " + std::to_string(model.lights.size()) + ")");
+    return int(index);
+}
+
+/// KHR_lights_punctual light \p index as a keyray light in its node's space (at the origin, pointing down
+/// -Z), its photometric intensity (candela; lux for directional lights) turned into keyray's radiometric
+/// units (W/sr; W/m^2) at 683 lm/W. Spot cones: the outer angle is keyray's half-angle, and the inner one
+/// its blend, 1 - inner / outer (as Blender's importer does).
+lights::LightKinds::Desc punctualLight(const std::string& path, const tinygltf::Model& model, int index) {
+    const tinygltf::Light& light = model.lights[std::size_t(index)];
+    const std::string where = "extensions.KHR_lights_punctual.lights[" + std::to_string(index) + "]";
+    glm::dvec3 color(1);
+    if (!light.color.empty()) {
+        if (light.color.size() != 3) fail(path, where + ".color: expected 3 numbers, got " + std::to_string(light.color.size()));
+        for (int c = 0; c < 3; ++c) {
+            if (!(light.color[std::size_t(c)] >= 0) || !std::isfinite(light.color[std::size_t(c)])) fail(path, where + ".color: expected numbers >= 0");
+            color[c] = light.color[std::size_t(c)];
+        }
+    }
+    if (!(light.intensity >= 0) || !std::isfinite(light.intensity)) fail(path, where + ".intensity: expected a number >= 0");
+    const double intensity = light.intensity / kLumensPerWatt;
+    const glm::dvec3 down(0, 0, -1);
+    if (light.type == "point") {
+        lights::Point p;
+        p.position = Vec3Channel(glm::dvec3(0));
+        p.color = ColorChannel(color);
+        p.intensity = ScalarChannel(intensity);
+        return p;
+    }
+    if (light.type == "spot") {
+        const double outer = light.spot.outerConeAngle, inner = light.spot.innerConeAngle;
+        if (!(outer > 0 && outer <= pi<double> / 2 + 1e-9 && inner >= 0 && inner < outer))
+            fail(path, where + ".spot: expected 0 <= innerConeAngle < outerConeAngle <= pi/2, got " + numberText(inner) + " and " + numberText(outer));
+        lights::Spot s;
+        s.position = Vec3Channel(glm::dvec3(0));
+        s.direction = Vec3Channel(down);
+        s.color = ColorChannel(color);
+        s.intensity = ScalarChannel(intensity);
+        s.angle = ScalarChannel(std::min(glm::degrees(outer), 90.0));
+        s.blend = ScalarChannel(1 - inner / outer);
+        return s;
+    }
+    if (light.type == "directional") {
+        lights::Directional d;
+        d.direction = Vec3Channel(down);
+        d.color = ColorChannel(color);
+        d.intensity = ScalarChannel(intensity);
+        return d;
+    }
+    fail(path, where + ".type: '" + shortMessage(light.type) + "' is not a punctual light type (expected directional, point or spot)");
+}
+
+/// The lights the scene's nodes carry, each named after its node's object and carried by it; one warning
+/// names the lights whose range is ignored
+std::vector<LightDesc> punctualLights(const std::string& path, const tinygltf::Model& model, const std::vector<char>& inScene,
+                                      const std::map<int, int>& objectOfNode, const std::vector<ObjectDesc>& objects, int firstIndex,
+                                      std::vector<std::string>* warnings) {
+    std::vector<LightDesc> out;
+    std::vector<int> ranged;
+    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        if (!inScene[n]) continue;
+        const int index = nodeLight(path, model, n);
+        if (index < 0) continue;
+        LightDesc light;
+        light.object = objectOfNode.at(int(n));
+        light.name = objects[std::size_t(light.object - firstIndex)].name;
+        light.kind = punctualLight(path, model, index);
+        out.push_back(light);
+        if (model.lights[std::size_t(index)].range > 0 && std::find(ranged.begin(), ranged.end(), index) == ranged.end()) ranged.push_back(index);
+    }
+    if (!ranged.empty() && warnings) {
+        std::string names;
+        for (int i : ranged) {
+            const std::string& name = model.lights[std::size_t(i)].name;
+            names += (names.empty() ? "" : ", ") + ("lights[" + std::to_string(i) + "]") + (name.empty() ? "" : " ('" + shortMessage(name) + "')");
+        }
+        warnings->push_back(path + ": KHR_lights_punctual: the range of " + names +
+                            " is ignored (keyray's point and spot lights fall off as 1/d^2 with no cut-off)");
+    }
+    return out;
+}
+
+/// The file's cameras, each with the objects of the scene's nodes that carry it
+std::vector<ModelCamera> modelCameras(const std::string& path, const tinygltf::Model& model, const std::vector<char>& inScene,
+                                      const std::map<int, int>& objectOfNode) {
+    std::vector<ModelCamera> out;
+    for (std::size_t c = 0; c < model.cameras.size(); ++c) {
+        const tinygltf::Camera& camera = model.cameras[c];
+        ModelCamera m;
+        m.name = camera.name.empty() ? "camera " + std::to_string(c) : camera.name;
+        m.index = int(c);
+        m.orthographic = camera.type == "orthographic";
+        if (!m.orthographic) {
+            const std::string where = "cameras[" + std::to_string(c) + "].perspective";
+            m.yfov = camera.perspective.yfov;
+            m.aspectRatio = camera.perspective.aspectRatio;
+            if (!(m.yfov > 0 && m.yfov < pi<double>)) fail(path, where + ".yfov: expected an angle in (0, pi) radians, got " + numberText(m.yfov));
+            if (!(m.aspectRatio >= 0) || !std::isfinite(m.aspectRatio)) fail(path, where + ".aspectRatio: expected a number > 0");
+        }
+        out.push_back(m);
+    }
+    for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+        const int camera = model.nodes[n].camera;
+        if (camera < 0) continue;
+        if (std::size_t(camera) >= out.size())
+            fail(path, "nodes[" + std::to_string(n) + "].camera: camera " + std::to_string(camera) + " does not exist (the file has " + std::to_string(out.size()) + ")");
+        if (inScene[n]) out[std::size_t(camera)].objects.push_back(objectOfNode.at(int(n)));
+    }
+    return out;
+}
+
 }  // namespace
 
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex, const ClipPlacement& clip,
-                                   std::vector<ClipInfo>* clips, std::vector<std::string>* warnings) {
+                                   std::vector<ClipInfo>* clips, std::vector<std::string>* warnings, std::vector<LightDesc>* lights,
+                                   std::vector<ModelCamera>* cameras) {
     requireReadableFile(path);
     tinygltf::Model model;
     tinygltf::TinyGLTF reader;
@@ -914,6 +1049,11 @@ std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& p
         ObjectDesc& o = objects[std::size_t(objectOfNode[int(n)] - firstIndex)];
         if (o.parent < 0) o.parent = parentIndex;
     }
+    // KHR_lights_punctual lights and cameras, carried by their nodes' objects
+    std::vector<LightDesc> carried = punctualLights(path, model, inScene, objectOfNode, objects, firstIndex, warnings);
+    if (lights) *lights = std::move(carried);
+    std::vector<ModelCamera> fileCameras = modelCameras(path, model, inScene, objectOfNode);
+    if (cameras) *cameras = std::move(fileCameras);
     std::map<int, std::vector<ScalarChannel>> nodeWeights;  // animated morph weights by node
     // The clips and their lengths; only the chosen one plays, each of its channels on its node's object
     std::vector<ClipInfo> infos;

@@ -460,9 +460,75 @@ void pointOrObject(const Loader& L, const SceneDesc& scene, const Node& n, const
         point = vec3Channel(L, n, path);
 }
 
+/// `camera: {gltf: MODEL/NAME}`: a camera of an imported glTF file, by the camera's name, its node's name or
+/// its index, on its node; the file's yfov becomes the (vertical) fov
+void readGltfCamera(const Loader& L, MapReader& map, const Node& n, SceneDesc& scene) {
+    CameraDesc& c = scene.camera;
+    const std::string path = map.path("gltf");
+    for (const char* key : {"position", "look_at", "up", "orbit", "path"})
+        if (const Node* other = map.get(key)) L.fail(*other, map.path(key), "a glTF camera is placed by its node: give no '" + std::string(key) + "'");
+    const std::string wanted = text(L, n, path);
+    // The model: the object with a model file whose name, then '/', starts the text (the longest such)
+    const ObjectDesc* model = nullptr;
+    std::string models;
+    for (const ObjectDesc& o : scene.objects) {
+        if (o.gltf.empty()) continue;
+        models += (models.empty() ? "" : ", ") + ("'" + o.name + "'");
+        if (wanted.size() > o.name.size() + 1 && wanted.compare(0, o.name.size(), o.name) == 0 && wanted[o.name.size()] == '/' &&
+            (!model || o.name.size() > model->name.size()))
+            model = &o;
+    }
+    if (!model) L.fail(n, path, "expected MODEL/CAMERA, MODEL an object with a model file (" + (models.empty() ? "the scene has none" : "the scene has " + models) + ")");
+    const std::string name = wanted.substr(model->name.size() + 1);
+    auto objectName = [&](int object) { return scene.objects[std::size_t(object)].name; };
+    // The camera's name, else its node's, else its index
+    const ModelCamera* camera = nullptr;
+    int object = -1;
+    for (const ModelCamera& m : model->cameras)
+        if (!camera && m.name == name) camera = &m;
+    for (const ModelCamera& m : model->cameras)
+        for (int o : m.objects)
+            if (!camera && objectName(o) == model->name + "/" + name) camera = &m, object = o;
+    if (!camera && !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); }) &&
+        name.size() < 9 && std::size_t(std::stoi(name)) < model->cameras.size())
+        camera = &model->cameras[std::size_t(std::stoi(name))];
+    if (!camera) {
+        std::string list;
+        for (const ModelCamera& m : model->cameras) {
+            list += (list.empty() ? "'" : ", '") + m.name + "'";
+            for (std::size_t k = 0; k < m.objects.size(); ++k) list += (k ? ", '" : " on '") + objectName(m.objects[k]) + "'";
+            if (m.objects.empty()) list += " on no node";
+        }
+        L.fail(n, path, "no camera '" + name + "' in '" + model->name + "' (" + (list.empty() ? "its file has none" : "it has " + list) + ")");
+    }
+    const std::string which = "camera '" + camera->name + "' of '" + model->name + "'";
+    if (camera->orthographic) L.fail(n, path, which + " is orthographic: keyray's camera is a perspective one");
+    if (object < 0) {
+        if (camera->objects.empty()) L.fail(n, path, which + " is on no node of the scene");
+        if (camera->objects.size() > 1) {
+            std::string list;
+            for (int o : camera->objects) list += (list.empty() ? "'" : ", '") + objectName(o).substr(model->name.size() + 1) + "'";
+            L.fail(n, path, which + " is on nodes " + list + ": name one of them");
+        }
+        object = camera->objects.front();
+    }
+    c.rig = CameraRig::Gltf;
+    c.gltfObject = object;
+    c.fov = ScalarChannel(glm::degrees(camera->yfov));
+    // The vertical field of view is kept whatever the image's shape (as Blender's importer does)
+    const double aspect = double(scene.render.width) / double(scene.render.height);
+    if (camera->aspectRatio > 0 && std::fabs(camera->aspectRatio - aspect) > 0.01 * aspect) {
+        std::ostringstream out;
+        out << L.name() << ':' << n.line << ':' << n.column << ": " << path << ": " << which << " has aspect ratio " << camera->aspectRatio << ", the render "
+            << scene.render.width << "x" << scene.render.height << " has " << aspect << ": its vertical field of view is kept";
+        scene.warnings.push_back(out.str());
+    }
+}
+
 void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
     MapReader map(L, node, "camera");
     CameraDesc& c = scene.camera;
+    if (const Node* n = map.get("gltf")) readGltfCamera(L, map, *n, scene);
     const Node* orbit = map.get("orbit");
     const Node* path = map.get("path");
     const Node* position = map.get("position");
@@ -508,6 +574,9 @@ void readCamera(const Loader& L, const Node& node, SceneDesc& scene) {
         if (focus->kind != Kind::Scalar) L.fail(*focus, map.path("focus"), "expected an object's name, got " + describe(*focus));
         c.focusObject = resolveObject(L, scene, {focus, map.path("focus"), focus->text});
     }
+    if (c.rig == CameraRig::Gltf && (aperture || lensRadius) && !focus && !focusDistance)
+        L.fail(aperture ? *aperture : *lensRadius, map.path(aperture ? "aperture" : "lens_radius"),
+               "a glTF camera has no look-at point to focus on: give 'focus' or 'focus_distance'");
     if (const Node* n = map.get("blades")) {
         c.blades = int(integerIn(L, *n, map.path("blades"), 0, 64));
         if (c.blades > 0 && c.blades < 3) L.fail(*n, map.path("blades"), "expected 0 (a round aperture) or 3 to 64 blades, got " + n->text);
@@ -668,11 +737,12 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 const std::string file = scene.objects.back().gltf;
                 const int importRoot = int(scene.objects.size()) - 1;
                 std::vector<ObjectDesc> imported;
+                std::vector<LightDesc> carried;  // the file's KHR_lights_punctual lights
                 try {
                     const std::string ext = lowerExtension(file);
                     ObjectDesc& owner = scene.objects.back();
                     imported = ext == ".gltf" || ext == ".glb"
-                                   ? importGltf(file, owner.name, importRoot, importRoot + 1, owner.clip, &owner.clips, &scene.warnings)
+                                   ? importGltf(file, owner.name, importRoot, importRoot + 1, owner.clip, &owner.clips, &scene.warnings, &carried, &owner.cameras)
                                    : importAssimp(file, owner.name, importRoot, importRoot + 1, owner.clip.animation);
                 } catch (const Error& e) {
                     // Where in the scene the file was named, then what is wrong with it (its kind kept)
@@ -684,6 +754,11 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                     scene.objects.push_back(std::move(o));
                     parents.emplace_back();
                     nodes.push_back(&item);
+                }
+                for (LightDesc& light : carried) {
+                    if (std::any_of(scene.lights.begin(), scene.lights.end(), [&](const LightDesc& l) { return l.name == light.name; }))
+                        L.fail(item, indexPath("objects", i), "the glTF light of node '" + light.name + "' has the name of another light");
+                    scene.lights.push_back(std::move(light));
                 }
             }
         }

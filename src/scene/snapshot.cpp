@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <type_traits>
 
 namespace keyray::scene {
 namespace {
@@ -53,8 +54,28 @@ CameraState evaluateCamera(const SceneDesc& scene, const std::vector<glm::dmat4>
     return camera;
 }
 
-LightState evaluateLight(const LightDesc& desc, double time) {
-    return std::visit([time](const auto& kind) -> LightState { return kind.evaluate(time); }, desc.kind);
+/// Whether a light kind's State has a position, and a direction (what an object carrying it moves and turns)
+template <typename State, typename = void>
+struct HasPosition : std::false_type {};
+template <typename State>
+struct HasPosition<State, std::void_t<decltype(State::position)>> : std::true_type {};
+template <typename State, typename = void>
+struct HasDirection : std::false_type {};
+template <typename State>
+struct HasDirection<State, std::void_t<decltype(State::direction)>> : std::true_type {};
+
+LightState evaluateLight(const LightDesc& desc, const std::vector<glm::dmat4>& world, double time) {
+    return std::visit([&](const auto& kind) -> LightState {
+        auto state = kind.evaluate(time);
+        if (desc.object < 0) return state;
+        // Carried by an object: its position and direction are in the object's space
+        using State = std::decay_t<decltype(state)>;
+        const glm::dmat4& worldFromObject = world[std::size_t(desc.object)];
+        if constexpr (HasPosition<State>::value) state.position = glm::dvec3(worldFromObject * glm::dvec4(state.position, 1.0));
+        if constexpr (HasDirection<State>::value)
+            state.direction = safeNormalize(glm::dvec3(worldFromObject * glm::dvec4(state.direction, 0.0)), glm::dvec3(0, -1, 0));
+        return state;
+    }, desc.kind);
 }
 
 }  // namespace
@@ -158,7 +179,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
         snapshot.objects.push_back(object);
     }
     snapshot.camera = evaluateCamera(scene, world, frame, time);
-    for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, time));
+    for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, world, time));
 
     snapshot.environment = std::visit([time](const auto& kind) -> EnvironmentState { return kind.evaluate(time); }, scene.environment.kind);
     return snapshot;

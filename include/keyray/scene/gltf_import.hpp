@@ -24,8 +24,14 @@ namespace keyray::scene {
 /// else every root) are imported; triangle strips and fans become triangles, points and lines are left
 /// out with one warning. asset.version must be 2.x; an unsupported extension in extensionsRequired is an
 /// error, one only used a warning. Warnings (one line each) go to \p warnings when given.
+/// KHR_lights_punctual: \p lights, when given, receives a light for each node of the scene that carries one,
+/// named after the node's object and carried by it (LightDesc::object: at its origin, pointing down its -Z),
+/// intensities turned from candela (point, spot) and lux (directional) into W/sr and W/m^2 at 683 lm/W;
+/// `range` is ignored with one warning. \p cameras, when given, receives the file's cameras with the objects
+/// of the nodes that carry them.
 std::vector<ObjectDesc> importGltf(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex,
                                    const ClipPlacement& clip = {}, std::vector<ClipInfo>* clips = nullptr,
-                                   std::vector<std::string>* warnings = nullptr);
+                                   std::vector<std::string>* warnings = nullptr, std::vector<LightDesc>* lights = nullptr,
+                                   std::vector<ModelCamera>* cameras = nullptr);
 
 }  // namespace keyray::scene

@@ -118,7 +118,7 @@ struct PathRig {
     ScalarChannel bank{15.0};     ///< largest bank angle in turns, degrees
 };
 
-enum class CameraRig { Free, Orbit, Path };
+enum class CameraRig { Free, Orbit, Path, Gltf };
 
 /// The `camera:` section: a pinhole camera looking from a position at a point or an object, or a rig.
 struct CameraDesc {
@@ -139,6 +139,7 @@ struct CameraDesc {
     ScalarChannel bladeRotation{0.0};           ///< degrees
     OrbitRig orbit;
     PathRig path;
+    int gltfObject = -1;  ///< CameraRig::Gltf: the camera node's object (its origin, looking down its -Z, up its +Y)
 };
 
 using shapes::MeshData;
@@ -179,6 +180,16 @@ struct MaterialDesc {
     const ColorChannel* color() const { return const_cast<MaterialDesc*>(this)->color(); }
 };
 
+/// A camera of an imported glTF file (`camera: {gltf: MODEL/NAME}` picks one).
+struct ModelCamera {
+    std::string name;         ///< the file's name for it, or "camera N"
+    int index = 0;            ///< in the file's cameras
+    std::vector<int> objects; ///< the objects of the scene's nodes that carry it
+    bool orthographic = false;
+    double yfov = 0;          ///< perspective: vertical field of view, radians
+    double aspectRatio = 0;   ///< perspective: width / height, 0 when the file gives none
+};
+
 struct ObjectDesc {
     std::string name;
     ShapeDesc shape;
@@ -193,6 +204,7 @@ struct ObjectDesc {
     std::string gltf;                        ///< a glTF file whose nodes are imported as this empty's children
     ClipPlacement clip;                      ///< with gltf or model: which of its animations plays, and when
     std::vector<ClipInfo> clips;             ///< with gltf: the file's animations (filled by the import)
+    std::vector<ModelCamera> cameras;        ///< with gltf: the file's cameras (filled by the import)
     /// Morph targets and skin of a mesh shape whose vertices move (deform.hpp), or null for a rigid shape.
     std::shared_ptr<const Deformer> deformer;
 };
@@ -201,6 +213,9 @@ struct ObjectDesc {
 struct LightDesc {
     std::string name;
     lights::LightKinds::Desc kind;
+    /// An object that carries the light (glTF's KHR_lights_punctual), or -1: its position and direction
+    /// are then in that object's space, placed by its world transform at each time.
+    int object = -1;
 
     template <typename K>
     K* as() { return std::get_if<K>(&kind); }

@@ -1,0 +1,4 @@
+keyray: 1
+objects:
+  - {name: model, gltf: camera-orthographic.gltf}
+camera: {gltf: model/Above}

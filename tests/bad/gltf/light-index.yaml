@@ -1,0 +1,3 @@
+keyray: 1
+objects:
+  - {name: model, gltf: light-index.gltf}
