@@ -64,12 +64,15 @@ struct HasDirection : std::false_type {};
 template <typename State>
 struct HasDirection<State, std::void_t<decltype(State::direction)>> : std::true_type {};
 
-LightState evaluateLight(const LightDesc& desc, const std::vector<glm::dmat4>& world, double time) {
+/// A light at \p time; one carried by an object is placed by its world transform and is dark while the
+/// object is hidden
+LightState evaluateLight(const LightDesc& desc, const std::vector<glm::dmat4>& world, const std::vector<ObjectState>& objects, double time) {
     return std::visit([&](const auto& kind) -> LightState {
         auto state = kind.evaluate(time);
         if (desc.object < 0) return state;
         // Carried by an object: its position and direction are in the object's space
         using State = std::decay_t<decltype(state)>;
+        if (!objects[std::size_t(desc.object)].visible) state.radiance = glm::dvec3(0);
         const glm::dmat4& worldFromObject = world[std::size_t(desc.object)];
         if constexpr (HasPosition<State>::value) state.position = glm::dvec3(worldFromObject * glm::dvec4(state.position, 1.0));
         if constexpr (HasDirection<State>::value)
@@ -179,7 +182,7 @@ FrameSnapshot evaluate(const SceneDesc& scene, double frame) {
         snapshot.objects.push_back(object);
     }
     snapshot.camera = evaluateCamera(scene, world, frame, time);
-    for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, world, time));
+    for (const LightDesc& light : scene.lights) snapshot.lights.push_back(evaluateLight(light, world, snapshot.objects, time));
 
     snapshot.environment = std::visit([time](const auto& kind) -> EnvironmentState { return kind.evaluate(time); }, scene.environment.kind);
     return snapshot;

@@ -65,11 +65,11 @@ protected:
     void TearDown() override { fs::remove_all(dir_); }
 
     /// A scene of 24 fps importing \p json as object `m` (turned 30 degrees about Z, moved to (0, 0, -1),
-    /// its clip played at double speed) with \p camera as its camera section
-    SceneDesc load(const std::string& camera, const std::string& json = kModel) {
+    /// its clip played at double speed, and \p more keys) with \p camera as its camera section
+    SceneDesc load(const std::string& camera, const std::string& json = kModel, const std::string& more = "") {
         std::ofstream(dir_ / "models" / "m.gltf") << json;
         return parseScene("keyray: 1\nrender: {resolution: [64, 36], frames: [1, 25], fps: 24}\nobjects:\n"
-                          "  - {name: m, position: [0, 0, -1], rotation: [0, 0, 30], gltf: {file: models/m.gltf, speed: 2}}\n" +
+                          "  - {name: m, position: [0, 0, -1], rotation: [0, 0, 30], gltf: {file: models/m.gltf, speed: 2}" + more + "}\n" +
                               camera,
                           "scene.yaml", dir_.string());
     }
@@ -136,6 +136,16 @@ TEST_F(GltfLightsCameras, IntensitiesInCandelaAndLuxBecomeWattsAt683LumensPerWat
     ASSERT_EQ(s.warnings.size(), 1u);
     EXPECT_EQ(s.warnings[0], modelPath() + ": KHR_lights_punctual: the range of lights[2] ('Bulb') is ignored (keyray's point and spot lights fall off "
                                            "as 1/d^2 with no cut-off)");
+}
+
+TEST_F(GltfLightsCameras, LightsOfAHiddenModelAreDark) {
+    const SceneDesc s = load("", kModel, ", visible: {keys: [[1, true], [3, false]]}");
+    const FrameSnapshot shown = evaluate(s, 2), hidden = evaluate(s, 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const auto radiance = [i](const FrameSnapshot& f) { return std::visit([](const auto& state) { return state.radiance; }, f.lights[i]); };
+        EXPECT_GT(radiance(shown).x, 0) << i;
+        EXPECT_EQ(radiance(hidden), glm::dvec3(0)) << i;
+    }
 }
 
 TEST_F(GltfLightsCameras, SpotConeTakesTheOuterAngleAndBlendsToTheInner) {
