@@ -4,6 +4,7 @@
 // file's numbers with glm, not with keyray's transform code.
 
 #include <keyray/core/error.hpp>
+#include <keyray/scene/channels.hpp>
 #include <keyray/scene/loader.hpp>
 #include <keyray/scene/snapshot.hpp>
 
@@ -123,6 +124,15 @@ TEST_F(GltfLightsCameras, LightsFollowTheirNodesAtEveryTime) {
         const glm::dmat4 bulb = glm::translate(glm::dmat4(1), glm::dvec3(0, 0, -1)) * object;
         expectNear(std::get<lights::Point::State>(f.lights[2]).position, glm::dvec3(bulb * glm::dvec4(1, 2, 3, 1)), 1e-9, at);
     }
+    // validate --channels: the lamp's world position, animated
+    for (const NamedChannel& c : listChannels(s))
+        if (c.name == "lights.m/Lamp.world_position") {
+            EXPECT_TRUE(c.animated);
+            const std::vector<double> p = c.evaluate(0.25);
+            expectNear(glm::dvec3(p[0], p[1], p[2]), glm::dvec3(worldFromRig() * glm::dvec4(2 * clipTime(0.25), 0, 0, 1)), 1e-9, "channel");
+            return;
+        }
+    ADD_FAILURE() << "no channel lights.m/Lamp.world_position";
 }
 
 TEST_F(GltfLightsCameras, IntensitiesInCandelaAndLuxBecomeWattsAt683LumensPerWatt) {
