@@ -79,6 +79,7 @@ add_library(keyray_scene STATIC
   src/scene/gltf_import.cpp
   src/scene/assimp_import.cpp
   src/scene/deform.cpp
+  src/scene/clips.cpp
   src/scene/reference.cpp
   src/scene/textures.cpp
 )
@@ -169,6 +170,7 @@ if(KEYRAY_BUILD_TESTS)
     tests/scene/test_gltf.cpp
     tests/scene/test_assimp.cpp
     tests/scene/test_gltf_deform.cpp
+    tests/scene/test_clips.cpp
     tests/scene/test_gltf_strict.cpp
     tests/scene/test_material_mapping.cpp
     tests/scene/test_reference.cpp

@@ -641,7 +641,7 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
 
     // The clip: the first, none, or the one named
     if (animationName == "none" || scene.mNumAnimations == 0) {
-        if (!animationName.empty() && animationName != "none") fail(path, "has no animation '" + animationName + "' (it has none)");
+        if (!animationName.empty() && animationName != "none") throw ClipError(path + ": has no animation '" + escapeControl(animationName) + "' (it has none)");
         return objects;
     }
     const aiAnimation* clip = scene.mAnimations[0];
@@ -651,7 +651,7 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
         for (const ModelClip& c : assimpClips(path)) names += (names.empty() ? "" : ", ") + ("'" + c.name + "'");
         for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
             if (escapeControl(scene.mAnimations[a]->mName.C_Str()) == animationName || "clip" + std::to_string(a) == animationName) clip = scene.mAnimations[a];
-        if (!clip) fail(path, "has no animation '" + escapeControl(animationName) + "' (it has " + names + ")");
+        if (!clip) throw ClipError(path + ": has no animation '" + escapeControl(animationName) + "' (it has " + names + ")");
     }
     const double ticks = clip->mTicksPerSecond > 0 ? clip->mTicksPerSecond : 25;
     const anim::ChannelOptions hold{anim::Interpolation::Linear, anim::Extrapolation::Hold, anim::Extrapolation::Hold};

@@ -4,6 +4,8 @@
 
 #include <glm/trigonometric.hpp>
 
+#include <algorithm>
+
 namespace keyray::scene {
 namespace {
 
@@ -61,13 +63,34 @@ NamedChannel worldPosition(const SceneDesc& scene, std::size_t index, std::strin
     for (int i = int(index); i >= 0; i = scene.objects[std::size_t(i)].parent) {
         const ObjectDesc& o = scene.objects[std::size_t(i)];
         c.animated |= o.position.isAnimated() || o.rotation.isAnimated() || o.scale.isAnimated() ||
-                      (o.orientation && o.orientation->isAnimated());
+                      (o.orientation && o.orientation->isAnimated()) || o.clipTracks;
     }
     c.evaluate = [&scene, index](double t) {
         const glm::dmat4 world = worldTransforms(scene, t)[index];
         return std::vector<double>{world[3].x, world[3].y, world[3].z};
     };
     return c;
+}
+
+/// An object whose model's clips mix: its position, orientation (when it has one; Euler angles stay its
+/// rest value) and scale as mixed, keyed where the mix's weights are and where each clip starts
+void mixedChannels(NamedChannel* pose, bool orientation, const ObjectClips& clips) {
+    std::vector<double> times;
+    for (const ClipLayer& layer : clips.mix->layers) {
+        times.push_back(layer.offset);
+        for (const auto& key : layer.weight.keys()) times.push_back(key.time);
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    for (int i : {0, 1, 2}) {
+        if (i == 1 && !orientation) continue;
+        pose[i].keyTimes = times;
+        pose[i].animated = true;
+        pose[i].evaluate = [&clips, i](double t) {
+            const ClipPose p = mixedPose(clips, t);
+            return i == 0 ? components(p.position) : i == 2 ? components(p.scale) : std::vector<double>{p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z};
+        };
+    }
 }
 
 }  // namespace
@@ -136,6 +159,7 @@ std::vector<NamedChannel> listChannels(const SceneDesc& scene) {
             out.push_back(named(prefix + "rotation", o.rotation, kXyz));
         }
         out.push_back(named(prefix + "scale", o.scale, kXyz));
+        if (o.clipTracks) mixedChannels(&out[out.size() - 3], o.orientation.has_value(), *o.clipTracks);
         out.push_back(named(prefix + "visible", o.visible, kValue));
         std::visit([&](const auto& kind) { addParams(out, prefix, kind); }, o.material.kind);
         out.push_back(worldPosition(scene, i, prefix + "world_position"));

@@ -1,6 +1,7 @@
 #include <keyray/scene/deform.hpp>
 
 #include <keyray/core/error.hpp>
+#include <keyray/scene/clips.hpp>
 #include <keyray/shapes/geometry.hpp>
 
 #include <glm/geometric.hpp>
@@ -27,6 +28,18 @@ void accumulate(std::vector<glm::vec3>& values, const std::vector<glm::vec3>& de
 
 std::vector<double> morphWeights(const Deformer& deformer, double t) {
     if (!deformer.morph) return {};
+    if (deformer.mix) {
+        // Clips that mix: each layer's weights (or the defaults) at its clip time, weighted
+        const std::vector<double> w = deformer.mix->weights(t);
+        std::vector<double> out(deformer.morph->defaultWeights.size(), 0.0);
+        for (std::size_t i = 0; i < w.size() && i < deformer.layerWeights.size(); ++i) {
+            if (w[i] == 0) continue;
+            const double u = deformer.mix->clipTime(i, t);
+            for (std::size_t k = 0; k < out.size(); ++k)
+                out[k] += w[i] * (deformer.layerWeights[i].empty() ? deformer.morph->defaultWeights[k] : deformer.layerWeights[i][k].value(u));
+        }
+        return out;
+    }
     if (deformer.weights.empty()) return deformer.morph->defaultWeights;
     std::vector<double> out;
     out.reserve(deformer.weights.size());

@@ -779,7 +779,7 @@ int chooseClip(const std::string& path, const tinygltf::Model& model, const std:
     for (std::size_t a = 0; a < model.animations.size(); ++a)
         names += (a ? ", " : "") + (model.animations[a].name.empty() ? "animation " + std::to_string(a) + " (unnamed: choose it by its index)"
                                                                    : "'" + model.animations[a].name + "'");
-    fail(path, "no animation '" + wanted + "' (" + (names.empty() ? "the file has none" : "it has " + names) + ")");
+    throw ClipError(path + ": no animation '" + wanted + "' (" + (names.empty() ? "the file has none" : "it has " + names) + ")");
 }
 
 }  // namespace

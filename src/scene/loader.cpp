@@ -9,6 +9,7 @@
 #include <keyray/core/paths.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/camera_rigs.hpp>
+#include <keyray/scene/clips.hpp>
 #include <keyray/scene/gltf_import.hpp>
 #include <keyray/scene/assimp_import.hpp>
 #include <keyray/scene/mesh_files.hpp>
@@ -337,6 +338,89 @@ EnvironmentDesc readEnvironment(const Loader& L, const Node& node) {
 
 }  // namespace
 
+namespace {
+
+/// A clip's speed: a number above 0
+double clipSpeed(const Loader& L, const Node& n, const std::string& path) {
+    const double speed = number(L, n, path);
+    if (!(speed > 0)) L.fail(n, path, "expected a number above 0");
+    return speed;
+}
+
+/// A list's or blend's clip: `NAME`, or `{clip, speed, loop, blend}` (a list) or `{clip, weight, speed,
+/// offset, loop}` (a blend); loop is true (forever), false (once) or a number of times
+ClipLayer readClipLayer(const Loader& L, const Node& n, const std::string& path, bool blend) {
+    ClipLayer layer;
+    if (n.kind != Kind::Map) {
+        layer.animation = text(L, n, path);
+        return layer;
+    }
+    MapReader map(L, n, path);
+    layer.animation = text(L, map.require("clip", " (the clip's name or index)"), map.path("clip"));
+    if (const Node* v = map.get("speed")) layer.speed = clipSpeed(L, *v, map.path("speed"));
+    if (const Node* v = map.get("loop")) {
+        if (v->kind == Kind::Scalar && isNumber(*v)) layer.repeats = int(integerIn(L, *v, map.path("loop"), 1, 1'000'000));
+        else layer.repeats = boolean(L, *v, map.path("loop")) ? 0 : 1;
+    }
+    if (blend) {
+        if (const Node* v = map.get("offset")) layer.offset = number(L, *v, map.path("offset"));
+        if (const Node* v = map.get("weight")) layer.weight = scalarChannel(L, *v, map.path("weight"));
+    } else if (const Node* v = map.get("blend")) {
+        layer.blend = number(L, *v, map.path("blend"));
+        if (!(layer.blend >= 0)) L.fail(*v, map.path("blend"), "a blend is seconds of cross-fade: expected a number of 0 or more");
+    }
+    map.finish();
+    return layer;
+}
+
+/// `animation` (a clip, a list of clips or `{blend: [...]}`), `speed`, `offset` and `loop` of a model
+void readClipPlacement(const Loader& L, MapReader& map, ClipPlacement& clip) {
+    if (const Node* v = map.get("speed")) clip.speed = clipSpeed(L, *v, map.path("speed"));
+    if (const Node* v = map.get("offset")) clip.offset = number(L, *v, map.path("offset"));
+    const Node* loop = map.get("loop");
+    if (loop) clip.loop = boolean(L, *loop, map.path("loop"));
+    const Node* a = map.get("animation");
+    if (!a) return;
+    const std::string path = map.path("animation");
+    const Node* list = a;
+    std::string listPath = path;
+    if (a->kind == Kind::Map) {
+        MapReader blend(L, *a, path);
+        list = &blend.require("blend", " (a weighted blend: {blend: [{clip: NAME, weight: W}, ...]})");
+        listPath = blend.path("blend");
+        blend.finish();
+        if (list->kind != Kind::Sequence) L.fail(*list, listPath, "expected a list of clips, got " + describe(*list));
+        clip.mix = ClipPlacement::Mix::Blend;
+    } else if (a->kind == Kind::Sequence) {
+        clip.mix = ClipPlacement::Mix::Sequence;
+    } else {
+        clip.animation = text(L, *a, path);
+        return;
+    }
+    if (list->items.empty()) L.fail(*list, listPath, "expected at least one clip");
+    if (loop) L.fail(*loop, map.path("loop"), "with a list or blend of clips, give 'loop' to each clip");
+    const bool blend = clip.mix == ClipPlacement::Mix::Blend;
+    for (std::size_t i = 0; i < list->items.size(); ++i) {
+        ClipLayer layer = readClipLayer(L, *list->items[i], indexPath(listPath, i), blend);
+        // The model's speed and offset place the whole list or blend
+        layer.speed *= clip.speed;
+        layer.offset = clip.offset + layer.offset;
+        clip.layers.push_back(std::move(layer));
+    }
+    if (blend)
+        if (const auto problem = checkBlendWeights(clip.layers)) {
+            // At the weight at fault, or at the list when their sum is
+            if (problem->key.empty()) L.fail(*list, listPath, problem->message);
+            const Node& item = *list->items[problem->layer];
+            const Node* at = &item;
+            for (const auto& [k, v] : item.entries)
+                if (k->text == problem->key) at = v;
+            L.fail(*at, indexPath(listPath, problem->layer) + (at != &item ? "." + problem->key : ""), problem->message);
+        }
+}
+
+}  // namespace
+
 ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path, std::size_t index,
                       const SceneDesc& scene, std::optional<PendingName>& parent) {
     MapReader map(L, node, path);
@@ -410,13 +494,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
         if (n->kind == Kind::Map) {
             MapReader clip(L, *n, map.path("gltf"));
             o.gltf = L.resolve(text(L, clip.require("file"), clip.path("file")));
-            if (const Node* a = clip.get("animation")) o.clip.animation = text(L, *a, clip.path("animation"));
-            if (const Node* v = clip.get("speed")) {
-                o.clip.speed = number(L, *v, clip.path("speed"));
-                if (!(o.clip.speed > 0)) L.fail(*v, clip.path("speed"), "expected a number above 0");
-            }
-            if (const Node* v = clip.get("offset")) o.clip.offset = number(L, *v, clip.path("offset"));
-            if (const Node* v = clip.get("loop")) o.clip.loop = boolean(L, *v, clip.path("loop"));
+            readClipPlacement(L, clip, o.clip);
             clip.finish();
         } else {
             o.gltf = L.resolve(text(L, *n, map.path("gltf")));
@@ -429,7 +507,7 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
         if (n->kind == Kind::Map) {
             MapReader model(L, *n, map.path("model"));
             o.gltf = L.resolve(text(L, model.require("file"), model.path("file")));
-            if (const Node* a = model.get("animation")) o.clip.animation = text(L, *a, model.path("animation"));
+            readClipPlacement(L, model, o.clip);
             model.finish();
         } else {
             o.gltf = L.resolve(text(L, *n, map.path("model")));
@@ -440,6 +518,31 @@ ObjectDesc readObject(const Loader& L, const Node& node, const std::string& path
 }
 
 namespace {
+
+/// The value of map \p node's key \p key, or null
+const Node* entry(const Node& node, std::string_view key) {
+    for (const auto& [k, v] : node.entries)
+        if (k->text == key) return v;
+    return nullptr;
+}
+
+/// Where a model's clip error is: its `animation` value, or the key at fault of a list's or blend's clip
+std::pair<const Node*, std::string> clipValue(const Node& item, const std::string& path, const ClipError& e) {
+    std::pair<const Node*, std::string> at{&item, path};
+    const char* keys[] = {"gltf", "model"};
+    for (const char* key : keys) {
+        const Node* model = entry(item, key);
+        const Node* animation = model ? entry(*model, "animation") : nullptr;
+        if (!animation) continue;
+        at = {animation, path + "." + key + ".animation"};
+        const Node* list = animation->kind == Kind::Map ? entry(*animation, "blend") : animation;
+        if (!list || list->kind != Kind::Sequence || e.layer() >= list->items.size()) break;
+        if (list != animation) at.second += ".blend";
+        at = {list->items[e.layer()], indexPath(at.second, e.layer())};
+        if (const Node* value = at.first->kind == Kind::Map ? entry(*at.first, e.key()) : nullptr) at = {value, at.second + "." + e.key()};
+    }
+    return at;
+}
 
 /// Resolves an object name, with a suggestion when it is close to one.
 int resolveObject(const Loader& L, const SceneDesc& scene, const PendingName& pending) {
@@ -669,11 +772,12 @@ SceneDesc parseScene(const std::string& source, const std::string& name, const s
                 const int importRoot = int(scene.objects.size()) - 1;
                 std::vector<ObjectDesc> imported;
                 try {
-                    const std::string ext = lowerExtension(file);
                     ObjectDesc& owner = scene.objects.back();
-                    imported = ext == ".gltf" || ext == ".glb"
-                                   ? importGltf(file, owner.name, importRoot, importRoot + 1, owner.clip, &owner.clips, &scene.warnings)
-                                   : importAssimp(file, owner.name, importRoot, importRoot + 1, owner.clip.animation);
+                    imported = importModel(file, owner.name, importRoot, importRoot + 1, owner.clip, &owner.clips, &scene.warnings);
+                } catch (const ClipError& e) {
+                    // At the scene's value: the animation, or the clip of a list or blend at fault
+                    const auto [at, where] = clipValue(item, indexPath("objects", i), e);
+                    L.fail(*at, where, e.what());
                 } catch (const Error& e) {
                     // Where in the scene the file was named, then what is wrong with it (its kind kept)
                     std::ostringstream out;

@@ -91,6 +91,10 @@ int SceneDesc::findObject(const std::string& name) const {
 }
 
 glm::dmat4 localTransform(const ObjectDesc& object, double time) {
+    if (object.clipTracks) {
+        const ClipPose pose = mixedPose(*object.clipTracks, time);
+        return glm::translate(glm::dmat4(1.0), pose.position) * glm::mat4_cast(pose.rotation) * glm::scale(glm::dmat4(1.0), pose.scale);
+    }
     const glm::dmat4 translate = glm::translate(glm::dmat4(1.0), object.position.value(time));
     glm::dmat4 rotate(1.0);
     if (object.orientation) {

@@ -243,7 +243,7 @@ TEST_F(AssimpTest, ClipSelection) {
     EXPECT_EQ(worldTransforms(still, 0.0)[std::size_t(mover)], worldTransforms(still, 2.0)[std::size_t(mover)]);
     ErrorKind kind{};
     EXPECT_EQ(errorOf([&] { scene("  - {name: thing, model: {file: wave.fbx, animation: Run}}\n"); }, &kind),
-              "scene.yaml:4:5: objects[0].model: " + file("wave.fbx") + ": has no animation 'Run' (it has 'Wave')");
+              "scene.yaml:4:54: objects[0].model.animation: " + file("wave.fbx") + ": has no animation 'Run' (it has 'Wave')");
     EXPECT_EQ(kind, ErrorKind::Data);
 }
 

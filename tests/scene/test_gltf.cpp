@@ -181,7 +181,8 @@ TEST(GltfClips, SelectionByNameIndexDefaultAndNone) {
         clipPosition(dir, "{file: clips.gltf, animation: Walk}", "mover", 0);
         FAIL();
     } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), ("scene.yaml:3:5: objects[0].gltf: " + dir + "/clips.gltf: no animation 'Walk' (it has 'A', 'B')").c_str());
+        // At the animation value, not at the object
+        EXPECT_STREQ(e.what(), ("scene.yaml:3:51: objects[0].gltf.animation: " + dir + "/clips.gltf: no animation 'Walk' (it has 'A', 'B')").c_str());
         EXPECT_EQ(e.kind(), ErrorKind::Data);
     }
     std::filesystem::remove_all(dir);

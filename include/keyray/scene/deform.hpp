@@ -35,6 +35,7 @@ struct MeshData;
 namespace keyray::scene {
 
 struct SceneDesc;
+struct ClipMix;
 
 /// One morph target: displacements per vertex of the base mesh. Each list is empty (the target does not
 /// move that attribute) or has one entry per base vertex.
@@ -74,6 +75,10 @@ struct Deformer {
     std::shared_ptr<const MorphTargets> morph;     ///< null: no morph targets
     /// Animated morph weights, one per target, or empty to use morph->defaultWeights.
     std::vector<anim::ScalarChannel> weights;
+    /// With clips that mix (clips.hpp): the mix, and each layer's morph weights in its clip time (an
+    /// empty entry: morph->defaultWeights); the weights are then the layers' mixed, and `weights` unused.
+    std::shared_ptr<const ClipMix> mix;
+    std::vector<std::vector<anim::ScalarChannel>> layerWeights;
     std::shared_ptr<const Skin> skin;              ///< null: not skinned
     std::shared_ptr<const SkinWeights> skinWeights;  ///< with skin: one set per base vertex
     /// With a skin: the object whose space the skinned vertices are expressed in (index into

@@ -193,6 +193,9 @@ struct ObjectDesc {
     std::string gltf;                        ///< a glTF file whose nodes are imported as this empty's children
     ClipPlacement clip;                      ///< with gltf or model: which of its animations plays, and when
     std::vector<ClipInfo> clips;             ///< with gltf: the file's animations (filled by the import)
+    /// An imported object whose model plays several clips mixed: its channels per clip (clips.hpp), which
+    /// then place it instead of position, rotation, orientation and scale.
+    std::shared_ptr<const ObjectClips> clipTracks;
     /// Morph targets and skin of a mesh shape whose vertices move (deform.hpp), or null for a rigid shape.
     std::shared_ptr<const Deformer> deformer;
 };
