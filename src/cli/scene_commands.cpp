@@ -118,7 +118,9 @@ Command addValidate(CLI::App& app) {
                     if (object.clips.empty()) continue;
                     out << "clips of " << escapeControl(object.name) << ":\n";
                     for (const scene::ClipInfo& clip : object.clips)
-                        out << "  " << escapeControl(clip.name) << "  " << formatNumber(clip.length) << " s" << (clip.playing ? "  (playing)" : "") << "\n";
+                        // To a tenth of a millisecond (2.0417 s, not 2.041666666666667 s), and in frames at the scene's rate
+                        out << "  " << escapeControl(clip.name) << "  " << formatNumber(std::round(clip.length * 1e4) / 1e4) << " s, "
+                            << formatNumber(std::round(clip.length * scene.render.fps * 100) / 100) << " frames" << (clip.playing ? "  (playing)" : "") << "\n";
                 }
                 if (o->channels)
                     for (const auto& c : channels) out << "  " << c.name << (c.animated && !c.keyTimes.empty() ? "  (animated)" : "") << "\n";

@@ -9,6 +9,7 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -103,6 +104,28 @@ TEST(SceneCommands, ValidatePrintsASummary) {
     EXPECT_NE(r.out.find("frames      1-96 (96 frames at 24 fps, 4.000 s)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("animated    4 channels: camera.position, objects.ball.position, objects.ball.rotation, objects.ball.color"),
               std::string::npos)
+        << r.out;
+}
+
+TEST(SceneCommands, ValidateListsAModelsClipsWithTheirLengths) {
+    // Clips of 49 frames at 24 fps (2.041666... s, as a float) and of 1 s; the list plays both
+    TempFolder dir("validate-clips");
+    const float data[] = {0, 49.0f / 24, /**/ 0, 0, 0, 1, 0, 0, /**/ 0, 1};
+    std::ofstream(dir.file("two.bin"), std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    dir.write("two.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "two.bin", "byteLength": 40}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 8}, {"buffer": 0, "byteOffset": 8, "byteLength": 24},
+                  {"buffer": 0, "byteOffset": 32, "byteLength": 8}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [2.0416667]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "VEC3"},
+                {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]}],
+  "nodes": [{"name": "n"}], "scenes": [{"nodes": [0]}],
+  "animations": [{"name": "Long", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}], "samplers": [{"input": 0, "output": 1}]},
+                 {"name": "Short", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}], "samplers": [{"input": 2, "output": 1}]},
+                 {"name": "Idle", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}], "samplers": [{"input": 2, "output": 1}]}]})");
+    const std::string scene = dir.write("s.yaml", "keyray: 1\nrender: {fps: 24}\nobjects:\n  - {name: m, gltf: {file: two.gltf, animation: [Long, {clip: Short, blend: 0.5}]}}\n");
+    const auto r = runCli({"validate", scene});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("clips of m:\n  Long  2.0417 s, 49 frames  (playing)\n  Short  1 s, 24 frames  (playing)\n  Idle  1 s, 24 frames\n"), std::string::npos)
         << r.out;
 }
 
