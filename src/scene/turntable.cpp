@@ -3,7 +3,8 @@
 #include <keyray/core/error.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/assimp_import.hpp>
-#include <keyray/scene/gltf_import.hpp>
+#include <keyray/scene/clips.hpp>
+#include <keyray/scene/deform.hpp>
 #include <keyray/scene/mesh_files.hpp>
 #include <keyray/scene/snapshot.hpp>
 
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <iterator>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 namespace keyray::scene {
@@ -29,35 +31,49 @@ std::string num(double v) { return formatNumber(std::round(v * 1e6) / 1e6); }
 
 /// Bumped whenever the generated scene changes what a frame looks like, so that old frames are never
 /// taken for new ones (it is part of the frame folder's hash)
-constexpr int kGeneratorVersion = 3;
+constexpr int kGeneratorVersion = 4;
 
-/// Times at which an imported model's animation is sampled for its bounds, besides the turn's ends
-constexpr int kBoundsSamples = 64;
+/// Most points kept of the sampled vertices: past it, a sample adds its bounding box's corners only
+constexpr std::size_t kMaxBoundsPoints = std::size_t(2) << 20;
 
 bool isGltf(const std::string& ext) { return ext == ".gltf" || ext == ".glb"; }
 
-/// The last key time of an imported model's channels: the length of what plays
-double animationLength(const std::vector<ObjectDesc>& objects) {
-    double last = 0;
-    for (const ObjectDesc& o : objects) {
-        if (!o.position.keys().empty()) last = std::max(last, o.position.keys().back().time);
-        if (!o.scale.keys().empty()) last = std::max(last, o.scale.keys().back().time);
-        if (o.orientation && !o.orientation->keys().empty()) last = std::max(last, o.orientation->keys().back().time);
-    }
-    return last;
-}
-
-/// The vertices of an imported model at \p samples + 1 times across [0, seconds]: its bounds over the turn
-std::shared_ptr<const MeshData> sampledVertices(const std::vector<ObjectDesc>& objects, double seconds, bool animated) {
+/// The vertices of an imported model, deformed (skins, morph targets) and placed, at every frame of the
+/// turn (\p seconds at \p fps, and its end) when it is animated, else at its rest pose: its bounds over
+/// the whole turn. The rest pose keeps every vertex; so do the other times while the points number at
+/// most kMaxBoundsPoints, then each adds the corners of its bounding box (which still holds it).
+std::shared_ptr<const MeshData> sampledVertices(const std::vector<ObjectDesc>& objects, double seconds, double fps, bool animated) {
     SceneDesc scene;
     scene.objects = objects;
     auto cloud = std::make_shared<MeshData>();
-    const int samples = animated ? kBoundsSamples : 0;
+    const int samples = animated ? std::max(1, int(std::ceil(seconds * fps - 1e-9))) : 0;
+    std::vector<glm::vec3> points;
     for (int i = 0; i <= samples; ++i) {
-        const std::vector<glm::dmat4> world = worldTransforms(scene, samples ? seconds * i / samples : 0.0);
-        for (std::size_t k = 0; k < objects.size(); ++k)
-            if (const auto mesh = objects[k].shape.mesh())
-                for (const glm::vec3& p : mesh->positions) cloud->positions.push_back(glm::vec3(world[k] * glm::dvec4(glm::dvec3(p), 1)));
+        const double t = samples ? std::min(seconds, i / fps) : 0.0;
+        const std::vector<glm::dmat4> world = worldTransforms(scene, t);
+        points.clear();
+        std::map<const Deformer*, DeformedMesh> deformed;
+        for (std::size_t k = 0; k < objects.size(); ++k) {
+            const auto mesh = objects[k].shape.mesh();
+            if (!mesh) continue;
+            const std::vector<glm::vec3>* positions = &mesh->positions;
+            glm::dmat4 worldFromObject = world[k];
+            if (const Deformer* d = objects[k].deformer.get()) {
+                // As evaluate() places it: the deformed vertices, a skinned mesh in its space
+                auto found = deformed.find(d);
+                if (found == deformed.end()) found = deformed.emplace(d, deformMesh(*d, world, t)).first;
+                positions = &found->second.positions;
+                if (d->skin) worldFromObject = d->space >= 0 ? world[std::size_t(d->space)] : glm::dmat4(1.0);
+            }
+            for (const glm::vec3& p : *positions) points.push_back(glm::vec3(worldFromObject * glm::dvec4(glm::dvec3(p), 1)));
+        }
+        if (i == 0 || cloud->positions.size() + points.size() <= kMaxBoundsPoints) {
+            cloud->positions.insert(cloud->positions.end(), points.begin(), points.end());
+        } else if (!points.empty()) {
+            glm::vec3 lo = points[0], hi = points[0];
+            for (const glm::vec3& p : points) lo = glm::min(lo, p), hi = glm::max(hi, p);
+            for (int c = 0; c < 8; ++c) cloud->positions.emplace_back(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+        }
     }
     cloud->defaultColor = glm::dvec3(1);  // the file's own materials: the turntable sets none
     return cloud;
@@ -125,10 +141,15 @@ TurntableModel readTurntableModel(const TurntableOptions& o) {
         throw Error(ErrorKind::Usage, "--up: unknown axis '" + o.up + "' (use x, y, z, -x, -y, -z or auto)");
     m.seconds = o.seconds > 0 ? o.seconds : 4;
     if (m.imported) {
-        const std::vector<ObjectDesc> objects = isGltf(ext) ? importGltf(o.model, "model", -1, 0, ClipPlacement{o.animation}) : importAssimp(o.model, "model", -1, 0, o.animation);
-        m.clipSeconds = animationLength(objects);
+        // The clip's length (morph weights and skins count: not only the nodes' channels)
+        std::vector<ClipInfo> clips;
+        ClipPlacement placement;
+        placement.animation = o.animation;
+        const std::vector<ObjectDesc> objects = importModel(o.model, "model", -1, 0, placement, &clips);
+        for (const ClipInfo& clip : clips)
+            if (clip.playing) m.clipSeconds = std::max(m.clipSeconds, clip.length);
         if (o.seconds <= 0 && m.clipSeconds > 0) m.seconds = m.clipSeconds;
-        m.mesh = sampledVertices(objects, m.seconds, m.clipSeconds > 0);
+        m.mesh = sampledVertices(objects, m.seconds, o.fps > 0 ? o.fps : 24, m.clipSeconds > 0);
         if (m.mesh->positions.empty()) throw Error(ErrorKind::Data, o.model + ": has no triangles");
     } else {
         m.mesh = m.patches ? tessellate(readBezierPatches(o.model), 4) : loadObj(o.model);

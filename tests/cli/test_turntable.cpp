@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 namespace keyray::cli {
@@ -222,6 +223,57 @@ TEST(TurntableFormats, AnAnimatedFbxPlaysItsClipAndIsFramedOverTheWholeTurn) {
     } catch (const Error& e) {
         EXPECT_STREQ(e.what(), (model + ": has no animation 'Run' (it has 'Wave')").c_str());
     }
+}
+
+TEST(TurntableFormats, AMorphThatMovesFarFromItsRestPoseStaysInTheFrame) {
+    // A triangle at the origin whose morph target carries it 6 to the side in its clip's 1 s: framing the
+    // rest pose would lose it; every vertex of every frame, deformed, projects inside the image
+    TempFolder dir("turntable-morph");
+    const float data[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, /**/ 6, 0, 0, 6, 0, 0, 6, 0, 0, /**/ 0, 1, /**/ 0, 1};
+    std::ofstream(dir.file("slide.bin"), std::ios::binary).write(reinterpret_cast<const char*>(data), sizeof data);
+    dir.write("slide.gltf", R"({"asset": {"version": "2.0"}, "buffers": [{"uri": "slide.bin", "byteLength": 88}],
+  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36},
+                  {"buffer": 0, "byteOffset": 72, "byteLength": 8}, {"buffer": 0, "byteOffset": 80, "byteLength": 8}],
+  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3", "min": [6, 0, 0], "max": [6, 0, 0]},
+                {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+                {"bufferView": 3, "componentType": 5126, "count": 2, "type": "SCALAR"}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}]}],
+  "nodes": [{"name": "slider", "mesh": 0}], "scenes": [{"nodes": [0]}],
+  "animations": [{"name": "Slide", "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}],
+                  "samplers": [{"input": 2, "output": 3}]}]})");
+    scene::TurntableOptions t;
+    t.model = dir.file("slide.gltf");
+    t.seconds = 0;  // the clip's length: morph weights count
+    t.fps = 4;
+    t.width = 16;
+    t.height = 9;
+    t.output = "frames/frame_####.png";
+    const scene::TurntableModel read = scene::readTurntableModel(t);
+    EXPECT_NEAR(read.clipSeconds, 1, 1e-9);
+    const scene::SceneDesc desc = scene::parseScene(scene::turntableScene(t, read), "turntable.yaml", "");
+    double widest = 0;
+    for (int frame = desc.render.firstFrame; frame <= desc.render.lastFrame; ++frame) {
+        const scene::FrameSnapshot snapshot = scene::evaluate(desc, frame);
+        const scene::CameraState& c = snapshot.camera;
+        const double tanV = std::tan(glm::radians(c.fovDegrees) / 2), tanH = tanV * t.width / t.height;
+        for (std::size_t i = 0; i < desc.objects.size(); ++i) {
+            const auto mesh = desc.objects[i].shape.mesh();
+            if (!mesh || desc.objects[i].name.rfind("model/", 0) != 0) continue;
+            const auto& deformed = snapshot.objects[i].deformed;
+            ASSERT_TRUE(deformed);
+            for (const glm::vec3& p : deformed->positions) {
+                const glm::dvec3 d = glm::dvec3(snapshot.objects[i].worldFromObject * glm::dvec4(glm::dvec3(p), 1)) - c.position;
+                const double depth = glm::dot(d, c.forward);
+                ASSERT_GT(depth, 0);
+                const double x = glm::dot(d, c.right) / depth / tanH, y = glm::dot(d, c.up) / depth / tanV;
+                EXPECT_LE(std::fabs(x), 1) << "frame " << frame;
+                EXPECT_LE(std::fabs(y), 1) << "frame " << frame;
+                widest = std::max(widest, std::max(std::fabs(x), std::fabs(y)));
+            }
+        }
+    }
+    EXPECT_GT(widest, 0.3);  // framed to fit, not from afar
 }
 
 TEST(TurntableFormats, EveryFormatGivesAScene) {
