@@ -1,6 +1,8 @@
 // Deforming meshes in the render layer: the frame's vertices reach Embree (refitted, not rebuilt), objects
-// sharing a Deformer share one prototype, and a rigid object of the same mesh keeps its own.
+// sharing a Deformer share one prototype, and a rigid object of the same mesh keeps its own; an emissive
+// deforming mesh is light-sampled on its deformed triangles.
 
+#include <keyray/render/lights.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/scene/snapshot.hpp>
 
@@ -33,6 +35,44 @@ TEST(Deform, RefittedVerticesAreHitAndSharedDeformersInstance) {
     const scene::FrameSnapshot again = scene::evaluate(s, 2.0);
     scene.update(again);
     EXPECT_EQ(scene.update(again).deformed, 0u);
+}
+
+TEST(Deform, AnEmissiveMorphIsLightSampledWhereItsVerticesAre) {
+    // The square lifted to z = 1 by its morph at frame 2, and the same square placed there rigidly: next
+    // event estimation from a receiver below sees the same light (sample by sample, and by density)
+    scene::SceneDesc morphing = morphingSquares(1, 1), placed = morphingSquares(1, 0);
+    placed.objects[0].position = anim::Vec3Channel(glm::dvec3(0, 0, 1));
+    for (scene::SceneDesc* s : {&morphing, &placed}) {
+        materials::Emissive e;
+        e.color = scene::ColorChannel(glm::dvec3(1));
+        e.intensity = scene::ScalarChannel(5.0);
+        s->objects[0].material.kind = e;
+    }
+    EmbreeDevice device;
+    RenderScene deformed(morphing, device), rigid(placed, device);
+    const scene::FrameSnapshot deformedFrame = scene::evaluate(morphing, 2.0), rigidFrame = scene::evaluate(placed, 2.0);
+    deformed.update(deformedFrame);
+    rigid.update(rigidFrame);
+    const LightSet deformedLights(deformedFrame, deformed), rigidLights(rigidFrame, rigid);
+    ASSERT_EQ(deformedLights.size(), 1u);
+    ASSERT_EQ(rigidLights.size(), 1u);
+    const glm::vec3 receiver(0.3f, 0.4f, -2), up(0, 0, 1);
+    for (float ux : {0.1f, 0.45f, 0.8f})
+        for (float uy : {0.2f, 0.7f}) {
+            LightSample a, b;
+            ASSERT_TRUE(deformedLights.sample(0, receiver, up, {ux, uy}, a));
+            ASSERT_TRUE(rigidLights.sample(0, receiver, up, {ux, uy}, b));
+            const glm::vec3 pa = receiver + a.distance * a.wi, pb = receiver + b.distance * b.wi;
+            EXPECT_NEAR(pa.z, 1, 1e-5) << "the sample lies on the lifted square";
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(pa[c], pb[c], 1e-5) << ux << " " << uy;
+            EXPECT_NEAR(a.pdf, b.pdf, 1e-5 * b.pdf);
+            EXPECT_EQ(a.radiance, b.radiance);
+            // A ray that hits the deformed square: the density of choosing that point, as the rigid one's
+            SurfaceHit hit;
+            ASSERT_TRUE(deformed.intersect(receiver, a.wi, 100, hit));
+            EXPECT_NEAR(hit.distance, a.distance, 1e-5);
+            EXPECT_NEAR(deformedLights.pdfHit(receiver, hit), b.pdf, 1e-5 * b.pdf);
+        }
 }
 
 }  // namespace
