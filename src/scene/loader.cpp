@@ -398,6 +398,10 @@ void readClipPlacement(const Loader& L, MapReader& map, ClipPlacement& clip) {
         return;
     }
     if (list->items.empty()) L.fail(*list, listPath, "expected at least one clip");
+    // Each clip imports the model once: a bound on the work a scene file can ask for
+    constexpr std::size_t kMaxMixedClips = 64;
+    if (list->items.size() > kMaxMixedClips)
+        L.fail(*list, listPath, std::to_string(list->items.size()) + " clips is more than a list or blend may hold (" + std::to_string(kMaxMixedClips) + ")");
     if (loop) L.fail(*loop, map.path("loop"), "with a list or blend of clips, give 'loop' to each clip");
     const bool blend = clip.mix == ClipPlacement::Mix::Blend;
     for (std::size_t i = 0; i < list->items.size(); ++i) {
