@@ -183,17 +183,21 @@ TEST_F(ClipsTest, MorphWeightsMix) {
 TEST_F(ClipsTest, AssimpSkinsAndNodesMixToo) {
     // The knee turns 0 -> 90 degrees in 1 s; half of it blended with the rest pose at 1 s is the pose
     // at 0.5 s (45 degrees: nlerp at 50/50 is slerp)
+    // So is a list of Bend twice with a 0.5 s fade, half way through the fade (67.5 and 22.5 degrees)
     test::writeSkinnedScene((dir / "bend.dae").string(), "collada");
-    const SceneDesc s = load("model: {file: bend.dae, animation: {blend: [Bend, none]}}");
-    const ObjectDesc& body = object(s, "m/body#mesh");
-    ASSERT_TRUE(body.deformer && body.deformer->skin);
-    const std::vector<glm::dmat4> world = worldTransforms(s, 1.0);
-    const DeformedMesh deformed = deformMesh(*body.deformer, world, 1.0);
-    for (std::size_t v = 0; v < deformed.positions.size(); ++v) {
-        int written = 0;
-        for (int k = 0; k < 4; ++k)
-            if (glm::length(glm::dvec3(body.deformer->base->positions[v]) - test::kSkinVertices[k]) < 1e-6) written = k;
-        expectNear(glm::dvec3(world[0] * glm::dvec4(glm::dvec3(deformed.positions[v]), 1)), test::skinnedVertexAt(written, 0.5), 1e-5, "vertex");
+    const SceneDesc blend = load("model: {file: bend.dae, animation: {blend: [Bend, none]}}");
+    const SceneDesc list = load("model: {file: bend.dae, animation: [Bend, {clip: Bend, blend: 0.5}]}");
+    for (const auto& [s, t] : {std::pair<const SceneDesc*, double>{&blend, 1.0}, {&list, 0.75}}) {
+        const ObjectDesc& body = object(*s, "m/body#mesh");
+        ASSERT_TRUE(body.deformer && body.deformer->skin);
+        const std::vector<glm::dmat4> world = worldTransforms(*s, t);
+        const DeformedMesh deformed = deformMesh(*body.deformer, world, t);
+        for (std::size_t v = 0; v < deformed.positions.size(); ++v) {
+            int written = 0;
+            for (int k = 0; k < 4; ++k)
+                if (glm::length(glm::dvec3(body.deformer->base->positions[v]) - test::kSkinVertices[k]) < 1e-6) written = k;
+            expectNear(glm::dvec3(world[0] * glm::dvec4(glm::dvec3(deformed.positions[v]), 1)), test::skinnedVertexAt(written, 0.5), 1e-5, "vertex");
+        }
     }
     // A placed clip of a model read through Assimp: offset 1, double speed
     const SceneDesc placed = load("model: {file: bend.dae, offset: 1, speed: 2}");
