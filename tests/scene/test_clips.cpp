@@ -231,18 +231,18 @@ TEST(ClipMix, ClipTimes) {
 }
 
 TEST(ClipMix, RotationsAlignToOneHemisphere) {
-    // The same turn given as q and -q blends to itself
+    // Turns of 10 and 30 degrees about one axis, the second given as -q: half way is 20 degrees
     auto mix = std::make_shared<ClipMix>();
     mix->layers.resize(2);
     mix->lengths = {0, 0};
     ObjectClips clips;
     clips.mix = mix;
     clips.tracks.resize(2);
-    const glm::dquat q = glm::angleAxis(1.0, glm::normalize(glm::dvec3(1, 2, 3)));
-    clips.tracks[0].orientation = anim::QuatChannel(q);
-    clips.tracks[1].orientation = anim::QuatChannel(-q);
+    const glm::dvec3 axis = glm::normalize(glm::dvec3(1, 2, 3));
+    clips.tracks[0].orientation = anim::QuatChannel(glm::angleAxis(10 * kDeg, axis));
+    clips.tracks[1].orientation = anim::QuatChannel(-glm::angleAxis(30 * kDeg, axis));
     const ClipPose pose = mixedPose(clips, 0);
-    EXPECT_NEAR(std::fabs(glm::dot(pose.rotation, q)), 1, 1e-12);
+    EXPECT_NEAR(std::fabs(glm::dot(pose.rotation, glm::angleAxis(20 * kDeg, axis))), 1, 1e-12);
     // Euler tracks and quaternion tracks mix alike: 30 degrees about X from either
     clips.tracks[0].orientation.reset();
     clips.tracks[0].rotation = anim::Vec3Channel(glm::dvec3(30, 0, 0));
