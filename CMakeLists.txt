@@ -89,6 +89,7 @@ add_library(keyray_render STATIC
   src/render/render_scene.cpp
   src/render/bsdf.cpp
   src/render/lights.cpp
+  src/render/light_tree.cpp
   src/render/integrator.cpp
   src/render/film.cpp
   src/render/renderer.cpp
@@ -193,7 +194,8 @@ if(KEYRAY_BUILD_TESTS)
     tests/render/test_outputs.cpp tests/render/test_texturing.cpp tests/render/test_environment.cpp tests/render/test_numeric.cpp
     tests/render/test_denoise.cpp
     tests/render/test_motion.cpp
-    tests/render/test_deform.cpp)
+    tests/render/test_deform.cpp
+    tests/render/test_light_tree.cpp)
   target_link_libraries(test_render PRIVATE keyray_cli GTest::gtest_main)
   target_compile_definitions(test_render PRIVATE KEYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" KEYRAY_BINARY="$<TARGET_FILE:keyray>")
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
@@ -259,6 +261,8 @@ if(KEYRAY_BUILD_BENCHMARKS)
   target_link_libraries(bench_rays PRIVATE keyray_render)
   add_executable(bench_update bench/bench_update.cpp)
   target_link_libraries(bench_update PRIVATE keyray_render)
+  add_executable(bench_light_tree bench/bench_light_tree.cpp)
+  target_link_libraries(bench_light_tree PRIVATE keyray_render)
 endif()
 
 # =====================================================================================================

@@ -50,6 +50,7 @@ struct RenderOptions {
     std::string shutter;  ///< --shutter (empty: the scene's render.shutter)
     /// Sampling overrides of the scene's render settings ("" or < 0: the scene's)
     std::string sampler;
+    std::string lightSampler;
     double noiseThreshold = -1, clampIndirect = -1, filterGlossy = -1;
     int minSpp = -1;
 };

@@ -241,6 +241,7 @@ std::string samplingOverrides(const RenderOptions& o) {
         if (value >= 0) text += std::string(text.empty() ? "" : ",") + name + "=" + formatNumber(value);
     };
     if (!o.sampler.empty()) text += "sampler=" + o.sampler;
+    if (!o.lightSampler.empty()) text += std::string(text.empty() ? "" : ",") + "light_sampler=" + o.lightSampler;
     add("noise_threshold", o.noiseThreshold);
     add("min_spp", o.minSpp);
     add("clamp_indirect", o.clampIndirect);
@@ -286,6 +287,8 @@ Command addRender(CLI::App& app) {
     c->add_option("--shutter", o->shutter, "Motion blur: shutter length in frames, centred (0.5), placed (0.5:start, 0.5:end) or OPEN,CLOSE (-0.25,0.25); 0: off (default: the scene's render.shutter)");
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");
     c->add_option("--sampler", o->sampler, "zsobol or independent (default: the scene's render.sampler)")->check(CLI::IsMember({"zsobol", "independent"}));
+    c->add_option("--light-sampler", o->lightSampler, "auto, tree, uniform or all: how lights are chosen (default: the scene's render.light_sampler)")
+        ->check(CLI::IsMember({"auto", "tree", "uniform", "all"}));
     c->add_option("--noise-threshold", o->noiseThreshold, "Adaptive sampling: a pixel stops below this estimated error; 0 turns it off (default: the scene's)")
         ->check(CLI::Range(0.0, 0.999999));
     c->add_option("--min-spp", o->minSpp, "Adaptive sampling: samples every pixel takes first (default: the scene's; 0: automatic)")->check(CLI::Range(0, 1 << 20));
@@ -343,6 +346,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
     settings.embreeIsa = options.embreeIsa;
     if (!options.shutter.empty()) settings.shutter = scene::parseShutter(options.shutter);
     if (!options.sampler.empty()) settings.sampler = options.sampler == "independent" ? scene::SamplerKind::Independent : scene::SamplerKind::ZSobol;
+    for (const auto& [name, kind] : scene::lightSamplerNames())
+        if (name == options.lightSampler) settings.lightSampler = kind;
     settings.noiseThreshold = options.noiseThreshold;
     settings.minSpp = options.minSpp;
     settings.clampIndirect = options.clampIndirect;

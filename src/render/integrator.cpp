@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace keyray::render {
 namespace {
@@ -18,6 +19,14 @@ constexpr int kRouletteDepth = 3;
 bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 static_assert(LightSet::kSampleAllLimit <= std::size_t(dims::kMaxLightsPerBounce), "a bounce's sample dimensions hold every light sampled");
+
+/// The sample dimension of the \p i-th light sampled at bounce \p depth: in the bounce's block for the
+/// first kMaxLightsPerBounce, else (render.light_sampler: all, with many lights) in a range of their
+/// own, far past every bounce's block.
+int lightDimension(int depth, std::size_t i) {
+    if (i < std::size_t(dims::kMaxLightsPerBounce)) return dims::bounce(depth, dims::kLight + 2 * int(i));
+    return (1 << 24) + depth * (1 << 20) + 2 * int(std::min<std::size_t>(i, (1 << 19) - 1));
+}
 
 /// render.filter_glossy: a material with a roughness gets at least \p minimum (after a non-specular bounce).
 template <typename S>
@@ -49,7 +58,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Sampler& s
     bool diffused = false;  // a non-specular bounce came before (render.filter_glossy)
     bool specularBounce = true;  // the camera ray counts as specular: emitters seen directly get full weight
     float bsdfPdf = 0;
-    glm::vec3 previousPoint(0), previousNormal(0);
+    glm::vec3 previousPoint(0), previousNormal(0), previousSelectNormal(0);
 
     for (int depth = 0;; ++depth) {
         if (!finite(origin) || !finite(direction)) return nan;  // never let NaN reach Embree
@@ -76,7 +85,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Sampler& s
         const Instance& instance = scene_.instances()[hit.instance];
         if (lights_.isEmitter(hit.instance)) {
             const glm::vec3 le = lights_.emitted(hit, direction);
-            const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfHit(previousPoint, hit));
+            const float weight = specularBounce ? 1 : powerHeuristic(bsdfPdf, lights_.pdfHit(previousPoint, previousSelectNormal, hit));
             (depth >= 2 ? indirect : result) += throughput * le * weight;
             if (first && depth == 0) *first = {true, hit.distance, hit.shadingNormal, glm::vec3(le)};
             if (instance.areaLight >= 0 || Bsdf(frame_.objects[std::size_t(instance.object)].material).flags() == BsdfFlags::None) break;
@@ -105,17 +114,22 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Sampler& s
         const Frame frame(ns);
         const glm::vec3 woLocal = frame.toLocal(wo);
 
-        // Next-event estimation: every light when there are few, else one chosen at random
+        // Next-event estimation: every light (render.light_sampler: all), or one chosen by the light
+        // tree or uniformly. The tree weighs lights by the surface's side where it is opaque
+        const glm::vec3 selectNormal = bsdf.isTransmissive() ? glm::vec3(0) : ng;
         if (!bsdf.isSpecular() && !lights_.empty()) {
             const bool all = lights_.sampleAll();
             sampler.seek(dims::bounce(depth, dims::kLightPick));
-            const std::size_t begin = all ? 0 : lights_.pick(sampler.get1D());
-            const std::size_t end = all ? lights_.size() : begin + 1;
+            std::optional<SelectedLight> picked = all ? SelectedLight{0, 1} : lights_.pick(hit.position, selectNormal, sampler.get1D());
+            const std::size_t begin = picked ? picked->index : 0;
+            const std::size_t end = !picked ? 0 : all ? lights_.size() : begin + 1;
             for (std::size_t index = begin; index < end; ++index) {
                 LightSample ls;
-                sampler.seek(dims::bounce(depth, dims::kLight + 2 * int(index - begin)));
+                sampler.seek(lightDimension(depth, index - begin));
                 const glm::vec2 uLight = sampler.get2D();
-                if (!lights_.sample(index, hit.position, ns, uLight, ls) || (!bsdf.isTransmissive() && glm::dot(ls.wi, ng) <= 0) || !(ls.pdf > 0)) continue;
+                if (!lights_.sample(index, picked->pmf, hit.position, ns, uLight, ls) || (!bsdf.isTransmissive() && glm::dot(ls.wi, ng) <= 0) ||
+                    !(ls.pdf > 0))
+                    continue;
                 const glm::vec3 wiLocal = frame.toLocal(ls.wi);
                 const glm::vec3 f = bsdf.eval(woLocal, wiLocal);
                 if (f == glm::vec3(0)) continue;
@@ -151,6 +165,7 @@ glm::vec3 PathTracer::radiance(glm::vec3 origin, glm::vec3 direction, Sampler& s
         bsdfPdf = bs.pdf;
         previousPoint = hit.position;
         previousNormal = ns;
+        previousSelectNormal = selectNormal;
         origin = offset(hit.position, ng, wi);
         direction = wi;
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace keyray::render {
 namespace {
@@ -31,7 +32,8 @@ EmitterHit emitterHit(const SurfaceHit& hit) { return {hit.position, hit.geometr
 
 }  // namespace
 
-LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const EnvironmentMap* map, const SceneTextures* textures)
+LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const EnvironmentMap* map, const SceneTextures* textures,
+                   scene::LightSamplerKind sampler)
     : scene_(scene), emitterOf_(scene.instances().size(), -1), environment_{frame.environment, map} {
     if (std::holds_alternative<environments::Map::State>(frame.environment) && !map)
         throw Error(ErrorKind::Internal, "a map environment without its texels (loadEnvironmentMap)");
@@ -129,6 +131,130 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
     }
     if (hasEnvironment_) lights_.push_back(Entry{environment_, -1});
     if (sun_) lights_.push_back(Entry{*sun_, -1});
+    // How lights are chosen: `auto` samples them all while there are few
+    sampler_ = sampler != scene::LightSamplerKind::Auto ? sampler
+               : lights_.size() <= kSampleAllLimit    ? scene::LightSamplerKind::All
+                                                      : scene::LightSamplerKind::Tree;
+    if (sampler_ == scene::LightSamplerKind::Tree) {
+        std::vector<std::optional<LightBounds>> bounds;
+        bounds.reserve(lights_.size());
+        for (const Entry& e : lights_) bounds.push_back(boundsOf(e));
+        tree_ = LightTree(bounds);
+    }
+}
+
+// --- What the light tree knows of each light: its box, cone of emission and power ---
+
+namespace {
+
+float largest(const glm::vec3& v) { return std::max({v.x, v.y, v.z, 0.0f}); }
+
+/// A point that emits into every direction (pbrt-v4's PointLight::Bounds).
+LightBounds pointBounds(const glm::vec3& position, float intensity) { return {position, position, {0, 0, 1}, -1, 0, 4 * kPi * intensity, false}; }
+
+LightBounds sphereBounds(const lights::SphereEmitter& e) {
+    return {e.centre - glm::vec3(e.radius), e.centre + glm::vec3(e.radius), {0, 0, 1}, -1, 0, largest(e.radiance) * 4 * kPi * e.radius * e.radius * kPi, false};
+}
+
+}  // namespace
+
+std::optional<LightBounds> LightSet::boundsOf(const Entry& entry) const {
+    using Bounds = std::optional<LightBounds>;
+    return std::visit(
+        scene::Overloaded{
+            [](const lights::Point::Emitter& e) -> Bounds { return pointBounds(e.position, largest(e.radiance)); },
+            [](const lights::Spot::Emitter& e) -> Bounds {
+                // Full intensity inside the inner cone, falling off to the outer one (pbrt-v4's SpotLight::Bounds)
+                LightBounds b = pointBounds(e.position, largest(e.radiance));
+                b.axis = e.direction;
+                b.cosThetaO = e.cosInner;
+                b.cosThetaE = std::cos(std::acos(std::clamp(e.cosOuter, -1.0f, 1.0f)) - std::acos(std::clamp(e.cosInner, -1.0f, 1.0f)));
+                return b;
+            },
+            [](const lights::Directional::Emitter&) -> Bounds { return std::nullopt; },
+            [](const lights::Quad::Emitter& e) -> Bounds {
+                LightBounds b{e.position, e.position, e.direction, 1, 0, largest(e.radiance) * e.area * kPi, false};
+                for (const float su : {-0.5f, 0.5f})
+                    for (const float sv : {-0.5f, 0.5f}) {
+                        b.lo = glm::min(b.lo, e.position + su * e.axisU + sv * e.axisV);
+                        b.hi = glm::max(b.hi, e.position + su * e.axisU + sv * e.axisV);
+                    }
+                return b;
+            },
+            [](const lights::SphereEmitter& e) -> Bounds { return sphereBounds(e); },
+            [](const ObjectEmitter& e) -> Bounds {
+                // The world box of the object's box; a flat mesh (a window, a panel) emits about its one
+                // normal, anything else into every direction
+                const Prototype& proto = *e.prototype;
+                glm::vec3 lo(-proto.radius), hi(proto.radius);
+                glm::vec3 normal(0);
+                bool flat = !proto.sphere;
+                if (!proto.sphere) {
+                    lo = glm::vec3(std::numeric_limits<float>::infinity());
+                    hi = -lo;
+                    for (const glm::vec3& v : proto.mesh.positions) {
+                        lo = glm::min(lo, v);
+                        hi = glm::max(hi, v);
+                    }
+                    const TriangleMesh& m = proto.mesh;
+                    for (std::size_t t = 0; t < m.triangleCount() && flat; ++t) {
+                        const glm::vec3 a = m.positions[m.indices[3 * t]];
+                        const glm::vec3 c = glm::cross(m.positions[m.indices[3 * t + 1]] - a, m.positions[m.indices[3 * t + 2]] - a);
+                        if (!(glm::dot(c, c) > 0)) continue;
+                        const glm::vec3 n = glm::normalize(c);
+                        if (normal == glm::vec3(0)) normal = n;
+                        flat = glm::dot(n, normal) > 1 - 1e-5f;
+                    }
+                    if (!(lo.x <= hi.x)) return LightBounds{};  // no vertices: no power
+                }
+                LightBounds b{glm::vec3(std::numeric_limits<float>::infinity()), glm::vec3(-std::numeric_limits<float>::infinity()), {0, 0, 1}, -1, 0, 0, false};
+                for (int corner = 0; corner < 8; ++corner) {
+                    const glm::vec3 v(corner & 1 ? hi.x : lo.x, corner & 2 ? hi.y : lo.y, corner & 4 ? hi.z : lo.z);
+                    const glm::vec3 w(e.instance->worldFromObject * glm::vec4(v, 1));
+                    b.lo = glm::min(b.lo, w);
+                    b.hi = glm::max(b.hi, w);
+                }
+                if (flat && normal != glm::vec3(0)) {
+                    b.axis = glm::normalize(e.instance->normalFromObject * normal);
+                    b.cosThetaO = 1;
+                    b.twoSided = e.twoSided;
+                }
+                // Power: the emitted luminance (by power when textured) over the world area, roughly
+                const float areaScale = std::pow(std::fabs(e.instance->determinant), 2.0f / 3);
+                const float emitted = e.powerCdf.empty() ? largest(e.radiance) * e.area : e.powerCdf.back();
+                b.phi = emitted * areaScale * kPi * (e.twoSided ? 2 : 1);
+                return b;
+            },
+            [](const EnvironmentEmitter&) -> Bounds { return std::nullopt; },
+            [](const SunEmitter&) -> Bounds { return std::nullopt; },
+        },
+        entry.emitter);
+}
+
+float LightSet::infiniteSelection() const {
+    switch (sampler_) {
+        case scene::LightSamplerKind::Tree: return tree_.infinitePmf();
+        case scene::LightSamplerKind::Uniform: return 1.0f / float(lights_.size());
+        case scene::LightSamplerKind::All:
+        case scene::LightSamplerKind::Auto: break;
+    }
+    return 1;
+}
+
+std::optional<SelectedLight> LightSet::pick(const glm::vec3& p, const glm::vec3& selectNormal, float u) const {
+    if (lights_.empty()) return std::nullopt;
+    if (sampler_ == scene::LightSamplerKind::Tree) return tree_.sample(p, selectNormal, u);
+    return SelectedLight{std::min(lights_.size() - 1, std::size_t(u * float(lights_.size()))), selection(p, selectNormal, 0)};
+}
+
+float LightSet::selection(const glm::vec3& p, const glm::vec3& selectNormal, std::size_t index) const {
+    switch (sampler_) {
+        case scene::LightSamplerKind::Tree: return tree_.pmf(p, selectNormal, index);
+        case scene::LightSamplerKind::Uniform: return 1.0f / float(lights_.size());
+        case scene::LightSamplerKind::All:
+        case scene::LightSamplerKind::Auto: break;
+    }
+    return 1;
 }
 
 glm::vec3 LightSet::environment(const glm::vec3& d) const { return environment_.radiance(d); }
@@ -141,7 +267,7 @@ glm::vec3 LightSet::background(const glm::vec3& d) const {
 
 float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const {
     if (!hasEnvironment_) return 0;
-    return environment_.pdf(direction, n, selection()) + (sun_ ? sun_->pdf(direction, selection()) : 0);
+    return environment_.pdf(direction, n, infiniteSelection()) + (sun_ ? sun_->pdf(direction, infiniteSelection()) : 0);
 }
 
 glm::vec3 LightSet::environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const {
@@ -151,16 +277,15 @@ glm::vec3 LightSet::environmentWeighted(const glm::vec3& direction, float bsdfPd
         weight = powerHeuristic(bsdfPdf, pdfEnvironment(direction, n));
         return environment_.radiance(direction);
     }
-    glm::vec3 l = environment_.sampledRadiance(direction) * powerHeuristic(bsdfPdf, environment_.pdf(direction, n, selection()));
-    if (sun_ && sun_->contains(direction) && direction.y >= 0) l += sun_->radiance * powerHeuristic(bsdfPdf, sun_->pdf(direction, selection()));
+    glm::vec3 l = environment_.sampledRadiance(direction) * powerHeuristic(bsdfPdf, environment_.pdf(direction, n, infiniteSelection()));
+    if (sun_ && sun_->contains(direction) && direction.y >= 0) l += sun_->radiance * powerHeuristic(bsdfPdf, sun_->pdf(direction, infiniteSelection()));
     return l;
 }
 
-bool LightSet::sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
+bool LightSet::sample(std::size_t index, float select, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const {
     const Entry& e = lights_[index];
     out.instance = e.instance;
     out.primitive = -1;
-    const float select = selection();
     return std::visit([&](const auto& emitter) { return emitter.sample(p, n, u, select, out); }, e.emitter);
 }
 
@@ -176,11 +301,12 @@ glm::vec3 LightSet::emitted(const SurfaceHit& hit, const glm::vec3& direction) c
     return std::visit([&](const auto& emitter) { return emitter.emitted(direction, h); }, e);
 }
 
-float LightSet::pdfHit(const glm::vec3& p, const SurfaceHit& hit) const {
+float LightSet::pdfHit(const glm::vec3& p, const glm::vec3& selectNormal, const SurfaceHit& hit) const {
     const int index = emitterOf_[hit.instance];
     if (index < 0) return 0;
     const EmitterHit h = emitterHit(hit);
-    const float select = selection();
+    const float select = selection(p, selectNormal, std::size_t(index));
+    if (!(select > 0)) return 0;
     const Emitter& e = lights_[std::size_t(index)].emitter;
     if (const auto* object = std::get_if<ObjectEmitter>(&e); object && !object->powerCdf.empty()) {
         // By power: the density of this hit's own triangle

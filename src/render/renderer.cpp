@@ -123,7 +123,8 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     stats.motionSteps = std::max(stats.motionSteps, stats.update.deformedSteps);
 
     start = std::chrono::steady_clock::now();
-    const LightSet lights(frame, *renderScene_, environmentMap_.get(), textures_.get());
+    const scene::LightSamplerKind lightSampler = settings_.lightSampler.value_or(scene_.render.lightSampler);
+    const LightSet lights(frame, *renderScene_, environmentMap_.get(), textures_.get(), lightSampler);
     const PinholeCamera camera(frame.camera, width_, height_);
     const CameraFootprint footprint(camera.origin(), 2 * std::tan(glm::radians(float(frame.camera.fovDegrees)) / 2) / float(height_), spp_);
     PathTracer tracer(*renderScene_, lights, frame, scene_.render.maxBounces, *textures_, footprint);
@@ -141,7 +142,7 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
         sliceFrames.reserve(kLightSlices);  // the light sets and tracers keep pointers into them
         for (int j = 0; j < kLightSlices; ++j) {
             sliceFrames.push_back(scene::evaluate(scene_, frameNumber + shutter.open + (shutter.close - shutter.open) * (j + 0.5) / kLightSlices));
-            sliceLights.push_back(std::make_unique<LightSet>(sliceFrames.back(), *renderScene_, environmentMap_.get(), textures_.get()));
+            sliceLights.push_back(std::make_unique<LightSet>(sliceFrames.back(), *renderScene_, environmentMap_.get(), textures_.get(), lightSampler));
             sliceTracers.push_back(std::make_unique<PathTracer>(*renderScene_, *sliceLights.back(), sliceFrames.back(), scene_.render.maxBounces, *textures_, footprint));
             sliceTracers.back()->setShutter(scene_, openSeconds, closeSeconds);
             sliceTracers.back()->setControls(controls_);

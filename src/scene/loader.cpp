@@ -166,6 +166,8 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     }
     if (const Node* n = map.get("sampler"))
         r.sampler = choice<SamplerKind>(L, *n, map.path("sampler"), "sampler", {{"zsobol", SamplerKind::ZSobol}, {"independent", SamplerKind::Independent}});
+    if (const Node* n = map.get("light_sampler"))
+        r.lightSampler = choice<LightSamplerKind>(L, *n, map.path("light_sampler"), "light sampler", lightSamplerNames());
     if (const Node* n = map.get("noise_threshold")) {
         r.noiseThreshold = number(L, *n, map.path("noise_threshold"));
         if (!(r.noiseThreshold >= 0 && r.noiseThreshold < 1)) L.fail(*n, map.path("noise_threshold"), "expected a threshold in [0, 1) (0: off), got " + n->text);

@@ -120,7 +120,7 @@ TEST_P(EnvironmentMapSampling, SampledPdfEqualsPdfOfTheDirection) {
     int mismatched = 0;
     for (int i = 0; i < 20000; ++i) {
         LightSample s;
-        if (!lights.sample(0, p, n, rng.uniform2(), s)) continue;
+        if (!lights.sample(0, 1, p, n, rng.uniform2(), s)) continue;
         ASSERT_TRUE(std::isfinite(s.pdf) && s.pdf > 0);
         ASSERT_NEAR(glm::length(s.wi), 1.0f, 1e-5f);
         const float pdf = lights.pdfEnvironment(s.wi, n);
@@ -170,7 +170,7 @@ TEST_P(EnvironmentMapSampling, Chi2SampledDirectionsMatchPdf) {
     Rng rng(13, 0, 0, 0);
     for (int i = 0; i < c.samples; ++i) {
         LightSample s;
-        if (!lights.sample(0, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        if (!lights.sample(0, 1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
         const double theta = std::acos(std::clamp(double(s.wi.y), -1.0, 1.0));
         const double phi = std::atan2(double(s.wi.z), double(s.wi.x));
         const int cy = std::min(c.cellsY - 1, int(theta / kPiD * c.cellsY));
@@ -234,7 +234,7 @@ TEST(EnvironmentMap, LargeMapsGetABlockedDistribution) {
     int mismatched = 0;
     for (int i = 0; i < 5000; ++i) {
         LightSample s;
-        ASSERT_TRUE(world.lights().sample(0, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s));
+        ASSERT_TRUE(world.lights().sample(0, 1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s));
         if (std::fabs(world.lights().pdfEnvironment(s.wi, {0, 1, 0}) - s.pdf) > 1e-3f * s.pdf) ++mismatched;
     }
     EXPECT_LE(mismatched, 5);
@@ -259,7 +259,7 @@ TEST(EnvironmentMap, TexelsThatAreNotRadianceAreReadAsZeroWithAWarning) {
     Rng rng(5, 0, 0, 0);
     for (int i = 0; i < 2000; ++i) {
         LightSample s;
-        if (!world.lights().sample(0, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        if (!world.lights().sample(0, 1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
         EXPECT_TRUE(std::isfinite(s.radiance.x + s.radiance.y + s.radiance.z) && std::isfinite(s.pdf));
     }
     // Slight negative ringing, as compressed HDR images have, is cleared silently
@@ -418,7 +418,7 @@ TEST_P(SkySampling, Chi2SampledDirectionsMatchPdf) {
     int mismatched = 0;
     for (int i = 0; i < kSamples; ++i) {
         LightSample s;
-        if (!lights.sample(0, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        if (!lights.sample(0, 1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
         if (std::fabs(lights.pdfEnvironment(s.wi, {0, 1, 0}) - s.pdf) > 1e-3f * s.pdf) ++mismatched;
         const double theta = std::acos(std::clamp(double(s.wi.y), -1.0, 1.0)), phi = std::atan2(double(s.wi.z), double(s.wi.x));
         observed[std::size_t(std::min(kCellsY - 1, int(theta / kPiD * kCellsY))) * kCellsX +
@@ -446,7 +446,7 @@ TEST(SkySampling, TheSunIsALightOfItsOwnSampledInItsCone) {
     int inside = 0;
     for (int i = 0; i < 2000; ++i) {
         LightSample s;
-        if (!lights.sample(1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
+        if (!lights.sample(1, 1, glm::vec3(0), {0, 1, 0}, rng.uniform2(), s)) continue;
         ++inside;
         EXPECT_GE(glm::dot(glm::dvec3(s.wi), sunDirection), std::cos(environments::Sky::kSunRadius) - 1e-7);
         EXPECT_NEAR(s.pdf * coneSolidAngle, 1.0, 1e-3);

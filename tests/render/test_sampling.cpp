@@ -837,10 +837,10 @@ TEST(SamplingDeltaBsdf, NothingIsScatteredFromBelowAnOpaqueSurface) {
 /// A scene made ready for light sampling at frame 1: the Embree scene, the snapshot and the light set.
 class LightWorld {
 public:
-    explicit LightWorld(scene::SceneDesc desc)
+    explicit LightWorld(scene::SceneDesc desc, scene::LightSamplerKind sampler = scene::LightSamplerKind::Auto)
         : desc_(std::move(desc)), scene_(desc_, device_), frame_(scene::evaluate(desc_, 1)) {
         scene_.update(frame_);
-        lights_ = std::make_unique<LightSet>(frame_, scene_);
+        lights_ = std::make_unique<LightSet>(frame_, scene_, nullptr, nullptr, sampler);
     }
     const RenderScene& scene() const { return scene_; }
     const LightSet& lights() const { return *lights_; }
@@ -941,7 +941,7 @@ TEST_P(SamplingLight, SampledPdfEqualsPdfOfTheTracedHit) {
     glm::vec3 worstWi(0);
     for (int i = 0; i < kSamples; ++i) {
         LightSample s;
-        if (!lights.sample(0, c.p, c.n, rng.uniform2(), s)) continue;
+        if (!lights.sample(0, 1, c.p, c.n, rng.uniform2(), s)) continue;
         ++sampled;
         ASSERT_FALSE(s.delta);
         ASSERT_NEAR(glm::length(s.wi), 1, 1e-5);
@@ -967,7 +967,7 @@ TEST_P(SamplingLight, SampledPdfEqualsPdfOfTheTracedHit) {
         // silhouette (an Embree sphere hit at |cos| 0.01 moves pdfHit by 4e-3): compare where the density
         // is well conditioned
         if (std::fabs(glm::dot(hit.geometricNormal, s.wi)) < 0.05) continue;
-        const double error = relativeError(s.pdf, lights.pdfHit(c.p, hit));
+        const double error = relativeError(s.pdf, lights.pdfHit(c.p, glm::vec3(0), hit));
         if (error > worst) {
             worst = error;
             worstWi = s.wi;
@@ -1000,7 +1000,7 @@ TEST_P(SamplingLight, Chi2SampledDirectionsMatchPdf) {
     if (c.histogram == LightHistogram::Surface) {
         const unsigned emitter = world.emitter();
         surface = std::make_unique<SurfaceHistogram>(scene, emitter, c.p, c.side);
-        expected = surface->integrate(c.p, [&](const SurfaceHit& hit) { return double(lights.pdfHit(c.p, hit)); });
+        expected = surface->integrate(c.p, [&](const SurfaceHit& hit) { return double(lights.pdfHit(c.p, glm::vec3(0), hit)); });
         cellOf = [&](const LightSample& s) { return surface->cellOf(c.p, s); };
         describe = [&](std::size_t cell) { return surface->describe(cell); };
     } else {
@@ -1015,7 +1015,7 @@ TEST_P(SamplingLight, Chi2SampledDirectionsMatchPdf) {
             density = [&](const glm::dvec3& w) {
                 SurfaceHit hit;
                 if (!scene.intersect(c.p, glm::vec3(w), kFar, hit) || !lights.isEmitter(hit.instance)) return 0.0;
-                return double(lights.pdfHit(c.p, hit));
+                return double(lights.pdfHit(c.p, glm::vec3(0), hit));
             };
         } else {
             directions = std::make_unique<DirectionHistogram>(
@@ -1035,7 +1035,7 @@ TEST_P(SamplingLight, Chi2SampledDirectionsMatchPdf) {
     std::vector<double> observed(expected.size(), 0.0);
     for (int i = 0; i < kSamples; ++i) {
         LightSample s;
-        observed[lights.sample(0, c.p, c.n, rng.uniform2(), s) ? cellOf(s) : declinedCell] += 1;
+        observed[lights.sample(0, 1, c.p, c.n, rng.uniform2(), s) ? cellOf(s) : declinedCell] += 1;
     }
     EXPECT_TRUE(chi2Test(observed, expected, kSamples, chi2Significance(), [&](std::size_t cell) {
         return cell == declinedCell ? std::string("declined samples") : describe(cell);
@@ -1063,7 +1063,7 @@ TEST(SamplingLights, SmallAndDistantSpheresAreSampledInTheirExactCone) {
         double worstPdf = 0, meanFraction = 0;
         for (int i = 0; i < kSamples; ++i) {
             LightSample s;
-            if (!world.lights().sample(0, glm::vec3(0), glm::vec3(0, 1, 0), rng.uniform2(), s)) {
+            if (!world.lights().sample(0, 1, glm::vec3(0), glm::vec3(0, 1, 0), rng.uniform2(), s)) {
                 ++declined;
                 continue;
             }
@@ -1081,39 +1081,112 @@ TEST(SamplingLights, SmallAndDistantSpheresAreSampledInTheirExactCone) {
     }
 }
 
-TEST(SamplingLights, SelectionProbabilityIsInEveryDensity) {
-    // Nine lights and the environment: more than kSampleAllLimit, so one light is chosen, uniformly
+class SamplingLightSelection : public ::testing::TestWithParam<scene::LightSamplerKind> {};
+
+TEST_P(SamplingLightSelection, SelectionProbabilityIsInEveryDensity) {
+    // Nine lights and the environment: more than kSampleAllLimit, so one light is chosen (by the tree
+    // or uniformly), and each density carries the probability of choosing its light
     std::vector<scene::LightDesc> many;
-    for (int i = 0; i < 8; ++i) many.push_back(pointLight({i, 5, 0}, 1));
+    for (int i = 0; i < 8; ++i) many.push_back(pointLight({i, 5, 0}, 1 + i));
     many.push_back(sphereLight({0.5, 2, 0}, 0.5, 10));
     scene::SceneDesc s = sceneWith(many);
     setConstantEnvironment(s, glm::dvec3(1));
-    const LightWorld world(s);
+    const LightWorld world(s, GetParam());
     const LightSet& lights = world.lights();
     ASSERT_EQ(lights.size(), 10u);
     ASSERT_FALSE(lights.sampleAll());
+    ASSERT_EQ(lights.sampler(), GetParam());
     const glm::vec3 p(0), n(0, 1, 0);
     const double cone = 1 / (2 * kPiD * (1 - std::sqrt(1 - 0.25 / (0.25 + 4))));
     int areaSamples = 0, environmentSamples = 0;
+    double total = 0;
     for (std::size_t index = 0; index < lights.size(); ++index) {
+        const float select = lights.selection(p, n, index);
+        total += select;
+        if (GetParam() == scene::LightSamplerKind::Uniform) {
+            EXPECT_FLOAT_EQ(select, 0.1f);
+        }
         LightSample sample;
-        ASSERT_TRUE(lights.sample(index, p, n, {0.3f, 0.6f}, sample));
+        ASSERT_TRUE(lights.sample(index, select, p, n, {0.3f, 0.6f}, sample));
         if (sample.delta) {
-            EXPECT_FLOAT_EQ(sample.pdf, 0.1f);
+            EXPECT_FLOAT_EQ(sample.pdf, select);
         } else if (sample.instance >= 0) {
             ++areaSamples;
-            EXPECT_NEAR(sample.pdf, cone / 10, 1e-4 * cone);
+            EXPECT_NEAR(sample.pdf, cone * select, 1e-4 * cone);
             SurfaceHit hit;
             ASSERT_TRUE(world.scene().intersect(p, sample.wi, kFar, hit));
-            EXPECT_NEAR(lights.pdfHit(p, hit), sample.pdf, 1e-4 * sample.pdf);
+            EXPECT_NEAR(lights.pdfHit(p, n, hit), sample.pdf, 1e-4 * sample.pdf);
         } else {
             ++environmentSamples;
-            EXPECT_NEAR(sample.pdf, glm::dot(sample.wi, n) / kPiD / 10, 1e-6);
+            EXPECT_NEAR(sample.pdf, glm::dot(sample.wi, n) / kPiD * select, 1e-6);
             EXPECT_FLOAT_EQ(lights.pdfEnvironment(sample.wi, n), sample.pdf);
         }
     }
+    EXPECT_NEAR(total, 1, 1e-5);
     EXPECT_EQ(areaSamples, 1);
     EXPECT_EQ(environmentSamples, 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samplers, SamplingLightSelection, ::testing::Values(scene::LightSamplerKind::Tree, scene::LightSamplerKind::Uniform),
+                         [](const auto& param) { return param.param == scene::LightSamplerKind::Tree ? std::string("tree") : std::string("uniform"); });
+
+TEST(SamplingLights, AutoSamplesAllOfFewLightsAndUsesTheTreeForMany) {
+    std::vector<scene::LightDesc> lights;
+    for (int i = 0; i < 8; ++i) lights.push_back(pointLight({i, 5, 0}, 1));
+    EXPECT_EQ(LightWorld(sceneWith(lights)).lights().sampler(), scene::LightSamplerKind::All);
+    lights.push_back(pointLight({9, 5, 0}, 1));
+    EXPECT_EQ(LightWorld(sceneWith(lights)).lights().sampler(), scene::LightSamplerKind::Tree);
+    EXPECT_EQ(LightWorld(sceneWith(lights), scene::LightSamplerKind::All).lights().sampler(), scene::LightSamplerKind::All);
+}
+
+TEST(SamplingLights, TreeBoundsEveryLightKind) {
+    // Each kind's bounds in the tree: a light is chosen only where it can send light; a quad facing
+    // away, a spot aimed away, and an emissive panel facing away are never chosen above them
+    std::vector<scene::LightDesc> lights;
+    for (int i = 0; i < 6; ++i) lights.push_back(pointLight({i, -5, 0}, 1));  // below the floor: never chosen
+    lights.push_back(spotLight({0, 3, 0}, {0, 1, 0}, 20, 0.1, 50));              // aimed up: never chosen from below it
+    lights.push_back(quadLight({0, 2, 0}, {0, 1, 0}, {1, 1}, 5));                // faces up: never chosen
+    lights.push_back(sphereLight({1, 2, 0}, 0.3, 10));
+    lights.push_back(directionalLight({0, -1, 0}, 1));
+    scene::SceneDesc s = sceneWith(lights, {emissiveObject(shape(ShapeType::Disk, glm::dvec3(1), 0.5), {-1, 2, 0}, {0, 0, 0}, glm::dvec3(1), 4)});
+    const LightWorld world(s, scene::LightSamplerKind::Tree);
+    const LightSet& set = world.lights();
+    ASSERT_EQ(set.size(), 11u);
+    // Which light is which: sampled from high above all of them
+    enum Kind { Below, Spot, Quad, Sphere, Directional, Disk };
+    std::vector<Kind> kinds;
+    for (std::size_t i = 0; i < set.size(); ++i) {
+        LightSample sample;
+        ASSERT_TRUE(set.sample(i, 1, {0.3f, 10, 0.2f}, {0, -1, 0}, {0.3f, 0.6f}, sample)) << "light " << i;
+        if (sample.delta) {
+            kinds.push_back(std::isinf(sample.distance) ? Directional : 10 + sample.wi.y * sample.distance < 0 ? Below : Spot);
+        } else {
+            const Instance& instance = world.scene().instances()[std::size_t(sample.instance)];
+            kinds.push_back(instance.areaLight < 0 ? Disk : instance.areaLight == 7 ? Quad : Sphere);
+        }
+    }
+    ASSERT_EQ(std::count(kinds.begin(), kinds.end(), Below), 6);
+    const glm::vec3 p(0, 0, 0), n(0, 1, 0);
+    double total = 0;
+    for (std::size_t i = 0; i < set.size(); ++i) {
+        const float select = set.selection(p, n, i);
+        total += select;
+        switch (kinds[i]) {
+            case Below:  // below the floor
+            case Spot:   // aimed up
+            case Quad:   // facing up
+                EXPECT_EQ(select, 0.0f) << "light " << i;
+                EXPECT_GT(set.selection({0, -1, 0}, {0, -1, 0}, i) + (kinds[i] != Below), 0.0f) << "light " << i;
+                break;
+            case Sphere:
+            case Disk:  // two-sided: it emits down too
+                EXPECT_GT(select, 0.0f) << "light " << i;
+                EXPECT_EQ(set.selection({0, -1, 0}, {0, -1, 0}, i), 0.0f) << "light " << i;
+                break;
+            case Directional: EXPECT_FLOAT_EQ(select, 0.5f); break;  // beside the tree
+        }
+    }
+    EXPECT_NEAR(total, 1, 1e-5);
 }
 
 TEST(SamplingLights, DeltaLightsGiveTheirExactDirection) {
@@ -1126,7 +1199,7 @@ TEST(SamplingLights, DeltaLightsGiveTheirExactDirection) {
     const glm::vec3 p(0.1f, 0, 0.2f), n(0, 1, 0);
     for (std::size_t index = 0; index < 3; ++index) {
         LightSample sample;
-        ASSERT_TRUE(lights.sample(index, p, n, {0.3f, 0.6f}, sample));
+        ASSERT_TRUE(lights.sample(index, 1, p, n, {0.3f, 0.6f}, sample));
         EXPECT_TRUE(sample.delta);
         EXPECT_FLOAT_EQ(sample.pdf, 1);
         EXPECT_EQ(sample.instance, -1);

@@ -2,11 +2,13 @@
 /// \file
 /// Every source of light in one frame, for next-event estimation and multiple importance sampling:
 /// point, spot and directional lights (delta), quad and sphere area lights, emissive objects, and the
-/// environment. With up to kSampleAllLimit lights every light is sampled at each shading point (one
-/// shadow ray each); with more, one light is chosen uniformly.
+/// environment. Which lights a shading point samples is `render.light_sampler`: every light (one shadow
+/// ray each; `auto` does so with up to kSampleAllLimit lights), or one chosen by the light tree
+/// (light_tree.hpp; `auto` above kSampleAllLimit) or uniformly.
 
 #include <keyray/core/distribution.hpp>
 #include <keyray/lights/registry.hpp>
+#include <keyray/render/light_tree.hpp>
 #include <keyray/render/render_scene.hpp>
 #include <keyray/render/sampling.hpp>
 #include <keyray/render/texturing.hpp>
@@ -75,23 +77,34 @@ public:
     /// \p map: the environment's texels when it is a map (loadEnvironmentMap, once per scene). With
     /// \p textures, emissive objects whose emission is textured emit their texture, and their triangles
     /// are chosen by emitted power (area x the texture's mean over the triangle).
+    /// \p sampler: how lights are chosen (render.light_sampler).
     LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, const EnvironmentMap* map = nullptr,
-             const SceneTextures* textures = nullptr);
+             const SceneTextures* textures = nullptr, scene::LightSamplerKind sampler = scene::LightSamplerKind::Auto);
 
     static constexpr std::size_t kSampleAllLimit = 8;
 
     bool empty() const { return lights_.empty(); }
     std::size_t size() const { return lights_.size(); }
-    /// True when every light is sampled at each shading point; else sampleIndex() picks one.
-    bool sampleAll() const { return lights_.size() <= kSampleAllLimit; }
-    /// The light to sample when not sampling all.
-    std::size_t pick(float u) const { return std::min(lights_.size() - 1, std::size_t(u * float(lights_.size()))); }
-    /// Samples a point on light \p index as seen from p (normal n faces the outgoing side).
-    bool sample(std::size_t index, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const;
+    /// True when every light is sampled at each shading point; else pick() chooses one.
+    bool sampleAll() const { return sampler_ == scene::LightSamplerKind::All; }
+    /// The light sampler in use (`auto` resolved).
+    scene::LightSamplerKind sampler() const { return sampler_; }
+    /// The light to sample from p when not sampling all, and the probability of choosing it, from u in
+    /// [0, 1); nullopt when none can light p. \p selectNormal: the surface's normal on the side lights
+    /// are sampled from (opaque surfaces), or 0 (a transmissive one: every side).
+    std::optional<SelectedLight> pick(const glm::vec3& p, const glm::vec3& selectNormal, float u) const;
+    /// The probability that pick() chooses light \p index from p (1 when sampling all).
+    float selection(const glm::vec3& p, const glm::vec3& selectNormal, std::size_t index) const;
+    /// The light tree of this frame (built for `tree`; empty otherwise).
+    const LightTree& tree() const { return tree_; }
+    /// Samples a point on light \p index, chosen with probability \p select, as seen from p (normal n
+    /// faces the outgoing side).
+    bool sample(std::size_t index, float select, const glm::vec3& p, const glm::vec3& n, glm::vec2 u, LightSample& out) const;
     /// Radiance emitted by a surface hit of an emitter instance towards -direction.
     glm::vec3 emitted(const SurfaceHit& hit, const glm::vec3& direction) const;
-    /// Solid-angle density (selection included) with which sample() from p would choose the hit point.
-    float pdfHit(const glm::vec3& p, const SurfaceHit& hit) const;
+    /// Solid-angle density (selection included) with which sample() from p (whose pick() got
+    /// \p selectNormal) would choose the hit point.
+    float pdfHit(const glm::vec3& p, const glm::vec3& selectNormal, const SurfaceHit& hit) const;
     /// Environment radiance arriving along -direction... i.e. seen looking along direction.
     glm::vec3 environment(const glm::vec3& direction) const;
     /// What a camera ray that leaves the scene sees: the environment, or the colour a map environment
@@ -163,7 +176,10 @@ private:
         int instance = -1;
     };
 
-    float selection() const { return sampleAll() ? 1.0f : 1.0f / float(lights_.size()); }
+    /// The probability of choosing an infinite light (environment, sun, directional): the same for all.
+    float infiniteSelection() const;
+    /// The tree's view of light \p e: its bounds, or nullopt for an infinite light.
+    std::optional<LightBounds> boundsOf(const Entry& e) const;
 
     const RenderScene& scene_;
     std::vector<Entry> lights_;
@@ -172,6 +188,8 @@ private:
     std::unique_ptr<EnvironmentMap> skyTable_;  ///< a sky's radiance tabulated for this frame, for sampling
     std::optional<SunEmitter> sun_;             ///< a sky's sun, when it shows
     bool hasEnvironment_ = false;
+    scene::LightSamplerKind sampler_ = scene::LightSamplerKind::All;
+    LightTree tree_;
 };
 
 }  // namespace keyray::render

@@ -26,6 +26,7 @@ struct RenderSettingsOverride {
     bool noTextures = false;    ///< materials keep their factors (timing textured against untextured)
     std::optional<scene::Shutter> shutter;  ///< the command line's --shutter (nullopt: the scene's)
     std::optional<scene::SamplerKind> sampler;  ///< unset: the scene's
+    std::optional<scene::LightSamplerKind> lightSampler;  ///< unset: the scene's
     double noiseThreshold = -1;  ///< < 0: the scene's (0 turns adaptive sampling off)
     int minSpp = -1;             ///< < 0: the scene's
     double clampIndirect = -1;   ///< < 0: the scene's (0: off)

@@ -20,6 +20,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace keyray::scene {
@@ -32,6 +34,16 @@ using anim::Vec3Channel;
 enum class PixelFilter { Box, Gaussian };
 /// `render.sampler`: where a pixel sample's numbers come from (render/sampler.hpp).
 enum class SamplerKind { ZSobol, Independent };
+/// `render.light_sampler`: how next-event estimation chooses lights (render/light_tree.hpp): `auto`
+/// samples every light while there are at most 8 and uses the tree above; `tree`, `uniform` (one light,
+/// uniformly) and `all` (every light at every shading point) as named.
+enum class LightSamplerKind { Auto, Tree, Uniform, All };
+/// The names of the light samplers, as the scene file and the command line spell them.
+inline const std::vector<std::pair<std::string_view, LightSamplerKind>>& lightSamplerNames() {
+    static const std::vector<std::pair<std::string_view, LightSamplerKind>> names{
+        {"auto", LightSamplerKind::Auto}, {"tree", LightSamplerKind::Tree}, {"uniform", LightSamplerKind::Uniform}, {"all", LightSamplerKind::All}};
+    return names;
+}
 
 /// `render.shutter`: when the shutter opens and closes, in frames relative to the frame's time. Closed
 /// (open == close, the default) means no motion blur: every ray sees the frame's instant.
@@ -74,6 +86,7 @@ struct RenderSettings {
     int motionSteps = 0;
     static constexpr int kMaxMotionSteps = 64;
     SamplerKind sampler = SamplerKind::ZSobol;
+    LightSamplerKind lightSampler = LightSamplerKind::Auto;
     /// Adaptive sampling: a pixel stops once its estimated relative error is below this (Cycles'
     /// meaning; 0: off, every pixel takes spp samples), after at least minSpp samples (0: automatic).
     double noiseThreshold = 0;

@@ -1,0 +1,2 @@
+keyray: 1
+render: {light_sampler: bvh}
