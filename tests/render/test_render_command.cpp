@@ -94,6 +94,23 @@ TEST(RenderCommand, OneAndTwoThreadsGiveIdenticalBytes) {
     EXPECT_TRUE(samePixels(dir.file("fixed/f_1.exr"), dir.file("fixed/f_2.exr")));
 }
 
+TEST(RenderCommand, LightSamplerFlagIsDeterministicForAnyThreadCount) {
+    // The 500-light example street, tiny: the tree's frame is the same bytes with 1 and 2 threads, and
+    // --light-sampler uniform renders a different (noisier) one
+    TempFolder dir("light-sampler");
+    const std::string scene = std::string(KEYRAY_SOURCE_DIR) + "/scenes/many-lights.yaml";
+    const auto render = [&](const std::string& out, const char* sampler, const char* threads) {
+        return runCli({"render", scene, "-o", dir.file(out), "--resolution", "32x18", "--spp", "4", "--light-sampler", sampler, "--threads", threads, "--quiet"}).code;
+    };
+    ASSERT_EQ(render("one/f_#.png", "tree", "1"), 0);
+    ASSERT_EQ(render("two/f_#.png", "tree", "2"), 0);
+    ASSERT_EQ(render("uniform/f_#.png", "uniform", "2"), 0);
+    const std::string one = readBytes(dir.file("one/f_1.png"));
+    ASSERT_FALSE(one.empty());
+    EXPECT_EQ(one, readBytes(dir.file("two/f_1.png")));
+    EXPECT_NE(one, readBytes(dir.file("uniform/f_1.png")));
+}
+
 TEST(RenderCommand, KilledFrameLeavesNoFileAndASecondRunCompletesIt) {
     TempFolder dir("kill");
     const std::string scene = dir.write("s.yaml", kSmallScene);
