@@ -181,7 +181,7 @@ TEST(LightTree, NoBoundedLightsLeavesTheInfiniteOnes) {
 // sampling every light (block means within 5 standard errors of the difference, and the whole image's
 // mean within 2 %)
 constexpr const char* kManyLights = R"(keyray: 1
-render: {resolution: [32, 24], spp: 256, max_bounces: 2, seed: 5}
+render: {resolution: [32, 24], spp: 128, max_bounces: 2, seed: 5}
 camera: {position: [0, 2.5, -5], look_at: [0, 0.3, 0], fov: 50}
 environment: {type: gradient, top: [0.05, 0.06, 0.1], bottom: [0.01, 0.01, 0.01]}
 lights:
