@@ -9,6 +9,7 @@
 # frame's relMSE is dominated by its few fireflies, so it varies from seed to seed by a factor of ten.
 # Usage: bench/sampler_relmse.sh [OUTDIR] [SAMPLERS] [SPPS] [EXTRA...]
 #        (defaults: output/sampler-relmse "independent zsobol" "4 16 64")
+#        SCENES="NAME:SCENE:FRAME ..." measures those instead (each NAME gets its own reference).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-output/sampler-relmse} samplers=${2:-independent zsobol} spps=${3:-4 16 64}
@@ -32,7 +33,7 @@ render() {  # SCENE FRAME SPP OUT [OPTIONS...]
 }
 seeds=${SEEDS:-1 2 3 4 5 6 7 8}
 printf "%-10s %-12s %5s %10s %9s   (mean over seeds %s)\n" scene sampler spp relMSE fireflies "$seeds"
-for entry in spheres:scenes/bench/spheres.yaml:1 showcase:scenes/showcase.yaml:24; do
+for entry in ${SCENES:-spheres:scenes/bench/spheres.yaml:1 showcase:scenes/showcase.yaml:24}; do
   IFS=: read -r name scene frame <<<"$entry"
   reference=$out/${name}_reference_2048.exr
   [ -f "$reference" ] || render "$scene" "$frame" 2048 "$reference" --seed 99 --sampler zsobol

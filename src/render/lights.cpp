@@ -41,7 +41,8 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
             [&](const auto& state) {
                 using KindEmitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
                 if constexpr (std::is_constructible_v<KindEmitter, decltype(state)>)
-                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0) lights_.push_back(Entry{KindEmitter(state), -1});
+                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0 && !(lights::frameRadius(state, 0) > 0))  // sized: its instance below
+                        lights_.push_back(Entry{KindEmitter(state), -1});
             },
             light);
     // Area lights and emissive objects: instances of the scene, both sampled and hit

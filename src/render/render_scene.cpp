@@ -142,7 +142,8 @@ std::optional<scene::ShapeDesc> areaLightShape(const scene::LightDesc& light) {
     return std::visit(
         [](const auto& kind) -> std::optional<scene::ShapeDesc> {
             using K = std::decay_t<decltype(kind)>;
-            if constexpr (K::kArea) {
+            if constexpr (K::kArea || lights::IsSizable<K>::value) {
+                if (!lights::hasShape(kind)) return std::nullopt;  // a point or spot without a radius
                 static_assert(K::kUnitShape == "quad" || K::kUnitShape == "sphere", "an area light is a unit quad or sphere");
                 return K::kUnitShape == "sphere" ? unitSphere() : unitQuad();
             } else {
@@ -192,7 +193,7 @@ glm::dmat4 areaLightTransform(const scene::LightState& light) {
     return std::visit(
         [](const auto& state) {
             using K = lights::LightKinds::KindOf<std::decay_t<decltype(state)>>;
-            if constexpr (K::kArea) return K::worldFromUnit(state);
+            if constexpr (K::kArea || lights::IsSizable<K>::value) return K::worldFromUnit(state);
             else return glm::dmat4(1.0);
         },
         light);

@@ -135,6 +135,33 @@ SceneDesc planeUnder(double albedo) {
     return s;
 }
 
+TEST(Furnace, DiffusePlaneUnderSizedPointAndSpotLightsWithMis) {
+    // With a radius the point and the spot are spheres of radiance I / (pi r^2), light-sampled and hit
+    // by BSDF rays with MIS; wholly above the plane, they light it as the delta light does: the same
+    // albedo / pi * I / h^2 straight below
+    for (const bool spot : {false, true}) {
+        SCOPED_TRACE(spot ? "spot" : "point");
+        SceneDesc s = planeUnder(0.5);
+        s.render.spp = 64;
+        s.camera.position = scene::Vec3Channel(glm::dvec3(0, 3, -4));
+        const auto placed = [](auto light) {
+            light.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+            light.intensity = scene::ScalarChannel(40.0);
+            light.radius = scene::ScalarChannel(0.3);
+            return light;
+        };
+        if (spot) {
+            lights::Spot light = placed(lights::Spot{});
+            light.angle = scene::ScalarChannel(40.0);
+            s.lights.push_back(scene::LightDesc{"spot", light});
+        } else {
+            s.lights.push_back(scene::LightDesc{"point", placed(lights::Point{})});
+        }
+        const glm::dvec3 centre = meanOver(renderOnce(s), 16, 16, 16, 16);
+        EXPECT_NEAR(centre.r / (0.5 / M_PI * 40 / 4), 1.0, 3e-3);
+    }
+}
+
 TEST(Furnace, SphereAreaLightWithMis) {
     SceneDesc s = planeUnder(0.5);
     lights::Sphere sphere;

@@ -77,17 +77,20 @@ scene::LightDesc quadLight(glm::dvec3 position, glm::dvec3 direction, glm::dvec2
     return {"quad", light};
 }
 
-scene::LightDesc pointLight(glm::dvec3 position, double intensity) {
+scene::LightDesc pointLight(glm::dvec3 position, double intensity, double radius = 0) {
     lights::Point light;
     light.position = scene::Vec3Channel(position);
     light.intensity = scene::ScalarChannel(intensity);
+    light.radius = scene::ScalarChannel(radius);
     return {"point", light};
 }
 
-scene::LightDesc spotLight(glm::dvec3 position, glm::dvec3 direction, double angleDegrees, double blend, double intensity) {
+scene::LightDesc spotLight(glm::dvec3 position, glm::dvec3 direction, double angleDegrees, double blend, double intensity,
+                           double radius = 0) {
     lights::Spot light;
     light.position = scene::Vec3Channel(position);
     light.intensity = scene::ScalarChannel(intensity);
+    light.radius = scene::ScalarChannel(radius);
     light.direction = scene::Vec3Channel(direction);
     light.angle = scene::ScalarChannel(angleDegrees);
     light.blend = scene::ScalarChannel(blend);
@@ -837,8 +840,8 @@ TEST(SamplingDeltaBsdf, NothingIsScatteredFromBelowAnOpaqueSurface) {
 /// A scene made ready for light sampling at frame 1: the Embree scene, the snapshot and the light set.
 class LightWorld {
 public:
-    explicit LightWorld(scene::SceneDesc desc)
-        : desc_(std::move(desc)), scene_(desc_, device_), frame_(scene::evaluate(desc_, 1)) {
+    explicit LightWorld(scene::SceneDesc desc, double time = 1)
+        : desc_(std::move(desc)), scene_(desc_, device_), frame_(scene::evaluate(desc_, time)) {
         scene_.update(frame_);
         lights_ = std::make_unique<LightSet>(frame_, scene_);
     }
@@ -880,6 +883,10 @@ std::vector<LightCase> lightCases() {
         {"sphere_light", [] { return sceneWith({sphereLight({0.3, 2, 0.2}, 0.5, 10)}); }, origin, up, LightHistogram::Cone},
         {"sphere_light_near", [] { return sceneWith({sphereLight({0.2, 1.2, -0.4}, 1, 10)}); }, origin, up, LightHistogram::Cone},
         {"sphere_light_distant", [] { return sceneWith({sphereLight({3, 9, -4}, 0.05, 10)}); }, origin, up, LightHistogram::Cone},
+        {"point_light_sized", [] { return sceneWith({pointLight({-0.4, 1.5, 0.3}, 10, 0.4)}); }, origin, up, LightHistogram::Cone},
+        // The shading point well inside the cone's core: every direction to the sphere is emitted to
+        {"spot_light_sized", [] { return sceneWith({spotLight({0.3, 2, -0.2}, {-0.1, -1, 0.1}, 40, 0.2, 10, 0.3)}); }, origin, up,
+         LightHistogram::Cone},
         {"quad_light", [] { return sceneWith({quadLight({0.8, 2, -0.3}, {-0.4, -1, 0.3}, {1.5, 0.8}, 5)}); }, origin, up,
          LightHistogram::Surface, 20},
         {"emissive_sphere_uniform_scale",
@@ -1145,6 +1152,174 @@ TEST(SamplingLights, DeltaLightsGiveTheirExactDirection) {
             ASSERT_GT(glm::dot(-glm::normalize(d), spotDirection), std::cos(40 * 0.8 * kPiD / 180));
         }
         EXPECT_NEAR(sample.radiance.x, (index == 0 ? 20 : 30) / glm::dot(d, d), 1e-5);
+    }
+}
+
+// --- Point and spot lights with a radius ---
+
+/// Irradiance per unit radiance at a point from a sphere of angular radius asin(sqrt(sin2Radius)) whose
+/// centre lies at angle acos(cosCentre) from the normal, the part below the horizon cut off: pi sin^2 cos
+/// when the sphere is wholly above it, else the closed form of Snyder (1996) as Lagarde and de Rousiers
+/// give it ("Moving Frostbite to PBR", 2014, the illuminance of a sphere or disk).
+double sphereIrradiancePerRadiance(double cosCentre, double sin2Radius) {
+    if (cosCentre * cosCentre > sin2Radius) return cosCentre > 0 ? kPiD * sin2Radius * cosCentre : 0;
+    const double sinCentre = std::sqrt(1 - cosCentre * cosCentre), x = std::sqrt(1 / sin2Radius - 1), y = -x * cosCentre / sinCentre;
+    const double sinSqrtY = sinCentre * std::sqrt(1 - y * y);
+    return std::max(0.0, (cosCentre * std::acos(y) - x * sinSqrtY) * sin2Radius + std::atan(sinSqrtY / x));
+}
+
+/// Next-event estimate of the irradiance (red channel) at p, normal n, from light \p index of the set;
+/// its standard error in \p error.
+double lightSampledIrradiance(const LightSet& lights, std::size_t index, const glm::vec3& p, const glm::vec3& n, int samples,
+                              std::uint64_t seed, double* error = nullptr) {
+    Rng rng(seed, 0, 0, 0);
+    double sum = 0, sum2 = 0;
+    for (int i = 0; i < samples; ++i) {
+        LightSample s;
+        if (!lights.sample(index, p, n, rng.uniform2(), s)) continue;
+        const double e = double(s.radiance.x) * std::max(0.0, double(glm::dot(s.wi, n))) / double(s.pdf);
+        sum += e;
+        sum2 += e * e;
+    }
+    const double mean = sum / samples;
+    if (error) *error = std::sqrt(std::max(0.0, sum2 / samples - mean * mean) / samples);
+    return mean;
+}
+
+TEST(SamplingLights, SizedPointAndSpotLightFarAwayAsTheirDeltaLights) {
+    // A sphere of radiance I / (pi r^2) has radiant intensity I: far away (and wherever it is wholly
+    // above the horizon) its irradiance is the point light's, I cos / d^2
+    const glm::dvec3 position(3, 20, -4), axis = glm::normalize(-position);
+    const glm::vec3 p(0), n = glm::normalize(glm::vec3(0.6f, 0.8f, 0));
+    for (const bool spot : {false, true}) {
+        SCOPED_TRACE(spot ? "spot" : "point");
+        const auto light = [&](double radius) { return spot ? spotLight(position, axis, 30, 0.2, 50, radius) : pointLight(position, 50, radius); };
+        const LightWorld delta(sceneWith({light(0)})), sized(sceneWith({light(0.1)}));
+        ASSERT_EQ(sized.lights().size(), 1u);
+        LightSample s;
+        ASSERT_TRUE(delta.lights().sample(0, p, n, {0.5f, 0.5f}, s));
+        ASSERT_TRUE(s.delta);
+        const double exact = 50 * glm::dot(glm::dvec3(n), glm::normalize(position)) / glm::dot(position, position);
+        EXPECT_NEAR(double(s.radiance.x) * glm::dot(s.wi, n) / exact, 1, 1e-5);
+        EXPECT_NEAR(lightSampledIrradiance(sized.lights(), 0, p, n, 4000, 5) / exact, 1, 2e-4);
+    }
+}
+
+TEST(SamplingLights, SizedPointLightNearIsTheSphereAcrossTheHorizon) {
+    // Close by, a sphere that reaches below the receiver's horizon gives less than I cos / d^2: the
+    // closed form, not the point light
+    const double radius = 0.5, intensity = 10;
+    const glm::dvec3 centre(1, 0.2, 0);
+    const glm::vec3 p(0), n(0, 1, 0);
+    const LightWorld world(sceneWith({pointLight(centre, intensity, radius)}));
+    const double d2 = glm::dot(centre, centre), cosCentre = centre.y / std::sqrt(d2);
+    const double radiance = intensity / (kPiD * radius * radius);
+    const double exact = radiance * sphereIrradiancePerRadiance(cosCentre, radius * radius / d2);
+    const double pointLike = intensity * cosCentre / d2;
+    ASSERT_GT(std::fabs(exact / pointLike - 1), 0.1) << "the case does not tell the sphere from the point";
+    double error = 0;
+    const double estimate = lightSampledIrradiance(world.lights(), 0, p, n, 200000, 6, &error);
+    EXPECT_LT(error, 0.005 * exact);
+    EXPECT_NEAR(estimate, exact, 4 * error);
+    // The sampled radiance is the sphere's, and the density the cone's
+    LightSample s;
+    ASSERT_TRUE(world.lights().sample(0, p, n, {0.3f, 0.7f}, s));
+    EXPECT_FALSE(s.delta);
+    EXPECT_NEAR(s.radiance.x / radiance, 1, 1e-5);
+    EXPECT_NEAR(s.pdf * 2 * kPiD * (1 - std::sqrt(1 - radius * radius / d2)), 1, 1e-4);
+}
+
+TEST(SamplingLights, GlossyPlateUnderSizedLightsLightAndBsdfSamplingAgree) {
+    // Light reflected by a glossy plate towards wo from a sized point and a sized spot (the plate at the
+    // origin, facing up, not in the scene): light sampling alone, BSDF sampling alone (rays that hit the
+    // light), and the two weighted by the power heuristic as the integrator weights them, estimate one
+    // integral. A BSDF-sampled ray that hits the light must see the radiance and density that light
+    // sampling uses, or the three disagree
+    const Bsdf plate(material(MaterialType::Metal, glm::dvec3(0.9), 0.3));
+    const glm::vec3 p(0), n(0, 1, 0), wo = glm::normalize(glm::vec3(-0.5f, 0.7f, -0.1f));
+    const Frame frame(n);
+    const glm::vec3 woLocal = frame.toLocal(wo);
+    for (const bool spot : {false, true}) {
+        SCOPED_TRACE(spot ? "spot" : "point");
+        // Near the mirror direction of wo; the spot points at p, and as seen from p its cone's soft edge
+        // (5 to 10 degrees) crosses the sphere (7.9 degrees)
+        const glm::dvec3 centre(1.0, 1.5, 0.25);
+        const LightWorld world(sceneWith({spot ? spotLight(centre, -centre, 10, 0.5, 20, 0.25) : pointLight(centre, 20, 0.25)}));
+        const LightSet& lights = world.lights();
+        ASSERT_EQ(lights.size(), 1u);
+        constexpr int kSamples = 100000;
+        Rng rng(spot ? 21 : 22, 0, 0, 0);
+        double lightOnly = 0, bsdfOnly = 0, mis = 0, lightOnly2 = 0, bsdfOnly2 = 0, mis2 = 0;
+        for (int i = 0; i < kSamples; ++i) {
+            double l = 0, b = 0, m = 0;
+            LightSample ls;
+            if (lights.sample(0, p, n, rng.uniform2(), ls) && glm::dot(ls.wi, n) > 0) {
+                const glm::vec3 wiLocal = frame.toLocal(ls.wi);
+                const double f = plate.eval(woLocal, wiLocal).x * ls.radiance.x;
+                l = f / ls.pdf;
+                m += l * powerHeuristic(ls.pdf, plate.pdf(woLocal, wiLocal));
+            }
+            BsdfSample bs;
+            const glm::vec2 u = rng.uniform2();
+            if (plate.sample(woLocal, u, rng.uniform(), bs)) {
+                SurfaceHit hit;
+                const glm::vec3 wi = frame.toWorld(bs.wi);
+                if (world.scene().intersect(p, wi, kFar, hit) && lights.isEmitter(hit.instance)) {
+                    b = bs.weight.x * lights.emitted(hit, wi).x;
+                    m += b * powerHeuristic(bs.pdf, lights.pdfHit(p, hit));
+                }
+            }
+            lightOnly += l, bsdfOnly += b, mis += m;
+            lightOnly2 += l * l, bsdfOnly2 += b * b, mis2 += m * m;
+        }
+        const auto mean = [&](double sum) { return sum / kSamples; };
+        const auto error = [&](double sum, double sum2) { return std::sqrt((sum2 / kSamples - mean(sum) * mean(sum)) / kSamples); };
+        ASSERT_GT(mean(mis), 0.01) << "the plate reflects next to nothing of the light: not a test";
+        // Four standard errors of the difference
+        EXPECT_NEAR(mean(lightOnly), mean(mis), 4 * std::hypot(error(lightOnly, lightOnly2), error(mis, mis2)));
+        EXPECT_NEAR(mean(bsdfOnly), mean(mis), 4 * std::hypot(error(bsdfOnly, bsdfOnly2), error(mis, mis2)));
+    }
+}
+
+TEST(SamplingLights, RadiusZeroIsTheDeltaLightAndAnAnimatedRadiusSwitches) {
+    // Radius 0 (the default) is the delta light with no shape: the same sample to the bit
+    const glm::vec3 p(0.1f, 0, 0.2f), n(0, 1, 0);
+    const LightWorld plain(sceneWith({pointLight({1, 3, -2}, 20), spotLight({-1, 4, 0.5}, {0.2, -1, 0.1}, 40, 0.2, 30)}));
+    scene::SceneDesc zero = sceneWith({pointLight({1, 3, -2}, 20, 0), spotLight({-1, 4, 0.5}, {0.2, -1, 0.1}, 40, 0.2, 30, 0)});
+    const LightWorld explicitZero(zero);
+    EXPECT_EQ(explicitZero.scene().instances().size(), 0u);
+    ASSERT_EQ(explicitZero.lights().size(), 2u);
+    for (std::size_t index = 0; index < 2; ++index) {
+        LightSample a, b;
+        ASSERT_TRUE(plain.lights().sample(index, p, n, {0.3f, 0.6f}, a));
+        ASSERT_TRUE(explicitZero.lights().sample(index, p, n, {0.3f, 0.6f}, b));
+        EXPECT_TRUE(b.delta);
+        EXPECT_EQ(a.radiance, b.radiance);
+        EXPECT_EQ(a.wi, b.wi);
+        EXPECT_EQ(a.pdf, b.pdf);
+    }
+    // A radius keyed from 0 at frame 1 to 0.3 at frame 2: a shape that is hidden at frame 1, where the
+    // light is the delta light, and hit at frame 2
+    lights::Point keyed;
+    keyed.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
+    keyed.intensity = scene::ScalarChannel(20.0);
+    const scene::RenderSettings settings;
+    std::vector<anim::Key<double>> keys(2);
+    keys[0].time = settings.timeOfFrame(1);
+    keys[1].time = settings.timeOfFrame(2);
+    keys[1].value = 0.3;
+    keyed.radius = scene::ScalarChannel(keys, {});
+    for (const double time : {1.0, 2.0}) {
+        SCOPED_TRACE("frame " + std::to_string(time));
+        const LightWorld world(sceneWith({{"keyed", keyed}}), time);
+        ASSERT_EQ(world.scene().instances().size(), 1u);
+        EXPECT_EQ(world.scene().instances()[0].visible, time == 2.0);
+        ASSERT_EQ(world.lights().size(), 1u);
+        LightSample s;
+        ASSERT_TRUE(world.lights().sample(0, p, n, {0.3f, 0.6f}, s));
+        EXPECT_EQ(s.delta, time == 1.0);
+        SurfaceHit hit;
+        EXPECT_EQ(world.scene().intersect(p, glm::vec3(0, 1, 0), kFar, hit), time == 2.0);
     }
 }
 

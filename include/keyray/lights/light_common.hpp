@@ -10,12 +10,15 @@
 #include <keyray/core/sampling.hpp>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <utility>
 
 namespace keyray::lights {
 
@@ -90,5 +93,49 @@ struct SphereEmitter {
         return select / (2 * kPi * oneMinusCosCone(r2, d2));
     }
 };
+
+/// A point-like light kind that can have a size (point, spot: `radius`) says so with `bool sized() const`:
+/// true when its radius is above 0 at some time. Such a light is then rendered as a shape too (its
+/// kUnitShape through worldFromUnit), hidden at the frames where its radius is 0.
+template <typename K, typename = void>
+struct IsSizable : std::false_type {};
+template <typename K>
+struct IsSizable<K, std::void_t<decltype(std::declval<const K&>().sized())>> : std::true_type {};
+
+/// Whether a light of this kind is rendered as a shape that rays hit: area kinds always, sizable kinds
+/// when sized.
+template <typename K>
+bool hasShape(const K& kind) {
+    if constexpr (K::kArea) return true;
+    else if constexpr (IsSizable<K>::value) return kind.sized();
+    else return false;
+}
+
+/// A sizable light's radius at one frame (a state's `radius`, 0 for the kinds that have none): above 0,
+/// the light is its shape's emitter at that frame, not a delta light.
+template <typename S>
+auto frameRadius(const S& state, int) -> decltype(double(state.radius)) { return state.radius; }
+template <typename S>
+double frameRadius(const S&, long) { return 0; }
+
+/// Radii below this are a point (a sphere so small would be hidden as degenerate).
+constexpr double kMinLightRadius = 1e-6;
+
+/// The radius of a sizable light at one frame, from its channel's value: 0 below kMinLightRadius.
+inline double pointLikeRadius(double radius) { return radius >= kMinLightRadius ? radius : 0.0; }
+
+/// Where a sized point-like light is as a shape: the unit sphere, moved and scaled to the light.
+inline glm::dmat4 sphereWorldFromUnit(const glm::dvec3& position, double radius) {
+    return glm::scale(glm::translate(glm::dmat4(1.0), position), glm::dvec3(radius));
+}
+
+/// The emitter a point or spot light is with a radius r > 0: a sphere whose radiance, intensity /
+/// (pi r^2), gives the point light's radiant intensity in every direction (pi r^2 is the area the
+/// sphere shows from any side), so far away it lights like the point; sampled by the cone it
+/// subtends and hit by rays. At radius 0 it is unused (the kind's delta light).
+inline SphereEmitter sizedSphere(const glm::dvec3& position, const glm::dvec3& intensity, double radius) {
+    if (!(radius > 0)) return {};
+    return SphereEmitter{glm::vec3(position), glm::vec3(intensity / (pi<double> * radius * radius)), float(radius)};
+}
 
 }  // namespace keyray::lights

@@ -5,8 +5,6 @@
 #include <keyray/lights/light_common.hpp>
 #include <keyray/scene/params.hpp>
 
-#include <glm/gtc/matrix_transform.hpp>
-
 namespace keyray::lights {
 
 struct Sphere {
@@ -35,7 +33,7 @@ struct Sphere {
     /// The rendered shape: a unit sphere, moved and scaled to the light.
     static constexpr std::string_view kUnitShape = "sphere";
     static glm::dmat4 worldFromUnit(const State& s) {
-        return glm::scale(glm::translate(glm::dmat4(1.0), s.position), glm::dvec3(s.radius));
+        return sphereWorldFromUnit(s.position, s.radius);
     }
 
     struct Emitter : SphereEmitter {
