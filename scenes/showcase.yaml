@@ -21,12 +21,15 @@ materials:
   glass: {type: glass, ior: 1.5, color: [0.92, 0.97, 1]}
   floor: {type: diffuse, color: [0.55, 0.55, 0.52]}
 lights:
-  - {name: key, type: point, position: [-3, 5, -2], intensity: 45}
+  # The key and the spot have a radius (spheres of the same intensity): BSDF rays can hit them, so the
+  # caustic they make off the chrome ball onto the floor is sampled with MIS (docs/PERFORMANCE.md)
+  - {name: key, type: point, position: [-3, 5, -2], intensity: 45, radius: 0.25}
   - name: spot
     type: spot
     position: [3, 4, -1]
     target: [0.5, 0, 0.5]
     angle: 22
+    radius: 0.25
     color: [1, 0.85, 0.6]
     intensity: {interpolation: ease, keys: [[1, 0], [16, 80], [48, 80]]}
   - {name: panel, type: quad, position: [0, 3.5, 2], size: [3, 1], target: [0, 0, 0], color: [0.8, 0.9, 1], intensity: 3}
