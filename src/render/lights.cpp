@@ -43,7 +43,8 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
             [&](const auto& state) {
                 using KindEmitter = typename lights::LightKinds::KindOf<std::decay_t<decltype(state)>>::Emitter;
                 if constexpr (std::is_constructible_v<KindEmitter, decltype(state)>)
-                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0) lights_.push_back(Entry{KindEmitter(state), -1});
+                    if (glm::dot(state.radiance, glm::dvec3(1)) > 0 && !(lights::frameRadius(state, 0) > 0))  // sized: its instance below
+                        lights_.push_back(Entry{KindEmitter(state), -1});
             },
             light);
     // Area lights and emissive objects: instances of the scene, both sampled and hit
@@ -149,8 +150,10 @@ namespace {
 
 float largest(const glm::vec3& v) { return std::max({v.x, v.y, v.z, 0.0f}); }
 
-/// A point that emits into every direction (pbrt-v4's PointLight::Bounds).
-LightBounds pointBounds(const glm::vec3& position, float intensity) { return {position, position, {0, 0, 1}, -1, 0, 4 * kPi * intensity, false}; }
+/// A point (or a sized point's sphere of \p radius) that emits into every direction (pbrt-v4's PointLight::Bounds).
+LightBounds pointBounds(const glm::vec3& position, float intensity, float radius) {
+    return {position - glm::vec3(radius), position + glm::vec3(radius), {0, 0, 1}, -1, 0, 4 * kPi * intensity, false};
+}
 
 LightBounds sphereBounds(const lights::SphereEmitter& e) {
     return {e.centre - glm::vec3(e.radius), e.centre + glm::vec3(e.radius), {0, 0, 1}, -1, 0, largest(e.radiance) * 4 * kPi * e.radius * e.radius * kPi, false};
@@ -162,10 +165,10 @@ std::optional<LightBounds> LightSet::boundsOf(const Entry& entry) const {
     using Bounds = std::optional<LightBounds>;
     return std::visit(
         scene::Overloaded{
-            [](const lights::Point::Emitter& e) -> Bounds { return pointBounds(e.position, largest(e.radiance)); },
+            [](const lights::Point::Emitter& e) -> Bounds { return pointBounds(e.position, largest(e.radiance), e.sphere.radius); },
             [](const lights::Spot::Emitter& e) -> Bounds {
                 // Full intensity inside the inner cone, falling off to the outer one (pbrt-v4's SpotLight::Bounds)
-                LightBounds b = pointBounds(e.position, largest(e.radiance));
+                LightBounds b = pointBounds(e.position, largest(e.radiance), e.sphere.radius);
                 b.axis = e.direction;
                 b.cosThetaO = e.cosInner;
                 b.cosThetaE = std::cos(std::acos(std::clamp(e.cosOuter, -1.0f, 1.0f)) - std::acos(std::clamp(e.cosInner, -1.0f, 1.0f)));

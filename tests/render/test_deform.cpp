@@ -60,8 +60,8 @@ TEST(Deform, AnEmissiveMorphIsLightSampledWhereItsVerticesAre) {
     for (float ux : {0.1f, 0.45f, 0.8f})
         for (float uy : {0.2f, 0.7f}) {
             LightSample a, b;
-            ASSERT_TRUE(deformedLights.sample(0, receiver, up, {ux, uy}, a));
-            ASSERT_TRUE(rigidLights.sample(0, receiver, up, {ux, uy}, b));
+            ASSERT_TRUE(deformedLights.sample(0, 1, receiver, up, {ux, uy}, a));
+            ASSERT_TRUE(rigidLights.sample(0, 1, receiver, up, {ux, uy}, b));
             const glm::vec3 pa = receiver + a.distance * a.wi, pb = receiver + b.distance * b.wi;
             EXPECT_NEAR(pa.z, 1, 1e-5) << "the sample lies on the lifted square";
             for (int c = 0; c < 3; ++c) EXPECT_NEAR(pa[c], pb[c], 1e-5) << ux << " " << uy;
@@ -71,7 +71,7 @@ TEST(Deform, AnEmissiveMorphIsLightSampledWhereItsVerticesAre) {
             SurfaceHit hit;
             ASSERT_TRUE(deformed.intersect(receiver, a.wi, 100, hit));
             EXPECT_NEAR(hit.distance, a.distance, 1e-5);
-            EXPECT_NEAR(deformedLights.pdfHit(receiver, hit), b.pdf, 1e-5 * b.pdf);
+            EXPECT_NEAR(deformedLights.pdfHit(receiver, up, hit), b.pdf, 1e-5 * b.pdf);
         }
 }
 
