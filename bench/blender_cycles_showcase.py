@@ -8,7 +8,9 @@
 # `keyray eval` through the command line, so that the frame is keyray's; the rest is the scene file's.
 # Approximations (what Blender does not have, or has otherwise):
 #   - light units by docs/rendering.md ("Light units for Blender users", checked by render.blender_units):
-#     point and spot P = 4 pi I (W/sr -> W), radius 0; the quad panel an area light of the same size
+#     point and spot P = 4 pi I (W/sr -> W), radius 0.25 as keyray's (Cycles 3.4 samples a sized point or
+#     spot as a disc facing the shading point, keyray as a sphere: the same radiant intensity and power,
+#     the same soft shadows to within the shape's difference); the quad panel an area light of the same size
 #     with P = 4 A L (W/(m^2 sr) -> W) and the panel's colour;
 #   - the spot: Cycles dims a spot by a further cos(theta) off its axis, docs/rendering.md says (keyray
 #     does not: keyray would be up to 8 % brighter at the edge of its 22-degree cone); the edge's
@@ -119,9 +121,9 @@ def light(kind, name, position, energy, color=(1, 1, 1), target=None, **attrs):
 # smoothstep in the cosine to 22; Cycles' by a smoothstep in the cosine over (1 - cos 22) x spot_blend
 cos_outer, cos_inner = math.cos(math.radians(22)), math.cos(math.radians(22 * (1 - 0.15)))
 spot_blend = (cos_inner - cos_outer) / (1 - cos_outer)
-light('POINT', "key", (-3, 5, -2), 4 * math.pi * 45, shadow_soft_size=0.0)
+light('POINT', "key", (-3, 5, -2), 4 * math.pi * 45, shadow_soft_size=0.25)
 light('SPOT', "spot", (3, 4, -1), 4 * math.pi * spot_intensity, (1, 0.85, 0.6), (0.5, 0, 0.5),
-      shadow_soft_size=0.0, spot_size=math.radians(44), spot_blend=spot_blend)
+      shadow_soft_size=0.25, spot_size=math.radians(44), spot_blend=spot_blend)
 light('AREA', "panel", (0, 3.5, 2), 4 * 3 * 1 * 3, (0.8, 0.9, 1), (0, 0, 0), shape='RECTANGLE', size=3, size_y=1)
 
 world = bpy.data.worlds.new("gradient")

@@ -22,16 +22,18 @@
 # render time", with the sync and BVH) is printed beside it. Best of REPEAT runs.
 # The references (REF_SPP spp, seed 99, uniform, no adaptive sampling) are rendered once into OUTDIR and
 # reused; --skip-references fails (66) if one is missing. Making them is not a timing: run it niced.
-# Usage: bench/cycles_efficiency.sh [--skip-references] [--only turntable|showcase] [OUTDIR]
+# Usage: bench/cycles_efficiency.sh [--skip-references | --references-only] [--only turntable|showcase] [OUTDIR]
+#   (--references-only: make the missing references and stop, e.g. niced while the machine is busy)
 #   (Cycles does not report the mean spp its adaptive sampling spent: '-' in the table)
 #   (default output/cycles-efficiency; environment: RES 320x180, THREADS 2, REF_SPP 1024, SPPS "4 16 64",
 #    THRESHOLDS "0.1 0.05 0.02", CEILING 512, REPEAT 1, SEED 1, KEYRAY build/keyray, BLENDER blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-skip=0 only=
+skip=0 only= refs_only=0
 while [ $# -gt 0 ]; do
   case $1 in
     --skip-references) skip=1; shift ;;
+    --references-only) refs_only=1; shift ;;
     --only) only=$2; shift 2 ;;
     -*) echo "cycles_efficiency: unknown option '$1'" >&2; exit 64 ;;
     *) break ;;
@@ -93,7 +95,7 @@ if [ "$only" != showcase ]; then
   if need "$kref"; then keyray_render $tt 1 "$ref_spp" 99 "$kref" >/dev/null; fi
   if need "$cref"; then cycles_render blender_cycles_turntable.py "$cref" "$ref_spp" "$W" "$H" 1 "$threads" 99 >/dev/null; fi
   same_picture "$kref" "$cref"
-  for spp in $spps; do
+  [ $refs_only = 1 ] || for spp in $spps; do
     f=$out/turntable_keyray_$spp.exr
     read -r m s <<<"$(best keyray_render $tt 1 "$spp" "$seed" "$f")"
     echo "keyray turntable uniform $m $s $s $(relmse "$f" "$kref")" >>"$results"
@@ -113,7 +115,7 @@ if [ "$only" != turntable ]; then
     cycles_render blender_cycles_showcase.py "$cref" "$ref_spp" "$W" "$H" "$threads" 99 0 0 "${cfire[@]}" "${anim[@]}" >/dev/null
   fi
   same_picture "$kref" "$cref"
-  for t in $thresholds; do
+  [ $refs_only = 1 ] || for t in $thresholds; do
     f=$out/showcase_keyray_$t.exr
     read -r m s <<<"$(best keyray_render $sh $frame "$ceiling" "$seed" "$f" "${kfire[@]}" --noise-threshold "$t" --aovs)"
     echo "keyray showcase adaptive_$t $m $s $s $(relmse "$f" "$kref")" >>"$results"
@@ -126,6 +128,7 @@ if [ "$only" != turntable ]; then
   done
 fi
 
+[ $refs_only = 0 ] || exit 0
 python3 - "$results" <<'PY'
 import math, sys
 rows = [l.split() for l in open(sys.argv[1]) if l.strip()]
