@@ -15,9 +15,9 @@ SANITIZE_FLAGS ?= -DKEYRAY_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWith
 	-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DKEYRAY_BUILD_BENCHMARKS=OFF
 
 FUZZ_BUILD ?= build-fuzz
-# fuzz_assimp is not in test-fuzz: it finds crashes inside Assimp 5.2 itself within a minute (fuzz/known/,
-# docs/SECURITY.md), which keyray does not guard yet; run it with scripts/fuzz.sh build-fuzz 605 fuzz_assimp
-FUZZ_CI_TARGETS ?= fuzz_scene fuzz_obj fuzz_bpt fuzz_gltf fuzz_frames fuzz_compare
+# fuzz_assimp too: Assimp 5.2's own crashes (tests/bad/assimp/crash-*) happen in the child process that
+# parses a model first, and are answers, not findings (docs/SECURITY.md)
+FUZZ_CI_TARGETS ?= fuzz_scene fuzz_obj fuzz_bpt fuzz_gltf fuzz_assimp fuzz_frames fuzz_compare
 FUZZ_SECONDS ?= 45
 # -O1 -g as the sanitizer build; only the libraries the targets need, no tests or man page
 FUZZ_FLAGS ?= -DKEYRAY_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -3,11 +3,24 @@
 // choose its extension, as a user's file name would (so that keyray's own ASCII PLY and STL checks and
 // Assimp's importer for that extension run): "ply" .ply, "solid" .stl, "Kaydara" or "; FBX" .fbx,
 // "<?xml" .dae, anything else .3ds (a binary chunk format, read by signature).
+//
+// Assimp parses each input first in keyray's child process (parseInChild): a crash, hang or sanitizer
+// report there is Assimp's, answered as the file's "cannot be read" error, not a finding. What is
+// fuzzed is keyray's own code around it: the PLY and STL pre-checks, the fork and wait, and the
+// conversion of the parent's aiScene. The child's CPU limit is 5 s here (keyray's is 60 s) so that a
+// hang inside Assimp is that answer, well inside libFuzzer's 10 s timeout.
 #include "fuzz_common.hpp"
 
 #include <keyray/scene/assimp_import.hpp>
 
 #include <string_view>
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    keyray::scene::ImporterLimits limits;
+    limits.cpuSeconds = 5;
+    keyray::scene::setImporterLimits(limits);
+    return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string_view text(reinterpret_cast<const char*>(data), size);

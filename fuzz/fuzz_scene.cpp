@@ -15,7 +15,7 @@ namespace {
 
 /// Whether an `array: {count: ...}` may ask for more than 1,000 elements. Such scenes are legitimately
 /// slow (100,000 objects take a minute under the sanitizers), which libFuzzer would report as a hang;
-/// tests/bad/scene/arrays-100k.yaml covers them, in time, in the test suites instead.
+/// tests/bad/scene/arrays-60k.yaml covers them, in time, in the test suites instead.
 bool largeArray(const std::string& text) {
     for (std::size_t at = text.find("count"); at != std::string::npos; at = text.find("count", at + 1)) {
         double product = 1;

@@ -146,6 +146,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
         } catch (const Error& e) {
             // Escaped: names and values from a file never reach the terminal as raw bytes or escape sequences
             err << escapeControl(e.what(), true) << '\n';
+            // An error because a signal stopped the work (a model's importer stopped while it parsed)
+            if (const int signal = stopSignal(); signal != 0) return 128 + signal;
             return exitCode(e.kind());
         } catch (const std::exception& e) {
             err << "keyray: internal error: " << escapeControl(e.what(), true) << '\n';

@@ -8,12 +8,34 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 
 #include <functional>
 #include <iosfwd>
 
 namespace keyray::cli {
+
+/// Validators of a number's sign whose errors name the real range (CLI11's NonNegativeNumber and
+/// PositiveNumber print DBL_MAX as their upper end).
+inline CLI::Validator atLeastZero() {
+    return CLI::Validator(
+        [](std::string& text) {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && value >= 0 ? std::string() : "expected a number of 0 or more, got " + text;
+        },
+        "NONNEGATIVE");
+}
+inline CLI::Validator aboveZero() {
+    return CLI::Validator(
+        [](std::string& text) {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && value > 0 ? std::string() : "expected a number greater than 0, got " + text;
+        },
+        "POSITIVE");
+}
 
 /// What a subcommand does when it is chosen; returns the exit code.
 using Action = std::function<int(std::ostream& out, std::ostream& err)>;
@@ -88,8 +110,9 @@ Command addDenoise(CLI::App& app);
 /// The view settings of 8-bit output: the scene's, with the command line's --view, --look, --exposure
 /// over them. Throws keyray::Error (Usage) for a look the view does not have.
 ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string& view, const std::string& look, double exposure);
-/// Adds the --view, --look and --exposure options of 8-bit output to \p command.
-void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure);
+/// Adds the --view, --look and --exposure options of 8-bit output to \p command (their defaults the
+/// scene's with \p fromScene, else the scene format's own: denoise has no scene).
+void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure, bool fromScene = true);
 /// Adds `keyray help [TOPIC]` and `keyray help --man`; add it last, after the commands it describes.
 Command addHelp(CLI::App& app);
 

@@ -156,7 +156,7 @@ Command addDenoise(CLI::App& app) {
         ->check(CLI::Range(0, 3))
         ->capture_default_str();
     c->add_option("--denoiser", o->backend, "Denoiser backend (keyray has: nlm)")->capture_default_str();
-    addViewOptions(*c, o->view, o->look, o->exposure);
+    addViewOptions(*c, o->view, o->look, o->exposure, false);
     c->add_flag("--stats", o->stats, "Print each frame's denoising time");
     c->add_flag("--quiet", o->quiet, "Print errors only");
     return {c, [o](std::ostream& out, std::ostream& err) { return runDenoise(*o, out, err); }};

@@ -16,6 +16,7 @@
 #include <keyray/render/denoise.hpp>
 #include <keyray/render/renderer.hpp>
 #include <keyray/render/texturing.hpp>
+#include <keyray/scene/assimp_import.hpp>
 #include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
 
@@ -145,10 +146,9 @@ int printCheck(const scene::SceneDesc& scene, const render::RenderSettingsOverri
         arrays += (p.mesh.positions.size() + p.mesh.normals.size()) * sizeof(glm::vec3) + p.mesh.indices.size() * sizeof(unsigned) +
                   p.areaCdf.size() * sizeof(float);
     }
-    const std::size_t pixels = std::size_t(renderer.width()) * std::size_t(renderer.height());
-    // The accumulation buffer, and the float image written from it (at most RGBA, Z, N, albedo, motion,
-    // variance and the noisy beauty)
-    const std::size_t film = pixels * (sizeof(render::Pixel) + std::size_t(render::Film::kAovChannels + 3) * sizeof(float));
+    // The accumulation buffer and the float images written from it: the film's own estimate, the one
+    // --max-memory checks
+    const std::size_t film = render::Film::bytesNeeded(renderer.width(), renderer.height(), settings.aovs);
     out << "memory: geometry " << byteSize(arrays) << " (" << count(triangles, "triangle", "triangles") << " in "
         << count(renderer.renderScene().prototypeCount(), "shape", "shapes") << "; building it with Embree (device and BVHs) added " << byteSize(built)
         << " to the process), film " << byteSize(film) << " (" << renderer.width() << "x" << renderer.height() << ")";
@@ -234,6 +234,29 @@ double meanSpp(std::uint64_t samples, const render::RenderSettingsOverride& sett
     return double(samples) / (double(settings.width) * double(settings.height));
 }
 
+/// Settings that are valid but do nothing, each a warning (the render goes on): blades without a lens,
+/// --view (or --look, --exposure) for EXR output, which stays linear, and --min-spp above the spp.
+std::vector<std::string> optionWarnings(const scene::SceneDesc& scene, const RenderOptions& o, const std::string& ext) {
+    std::vector<std::string> warnings;
+    const scene::CameraDesc& camera = scene.camera;
+    const auto zero = [](const anim::ScalarChannel& c) {
+        return std::all_of(c.keys().begin(), c.keys().end(), [](const auto& key) { return key.value == 0; });
+    };
+    if (camera.blades > 0 && !camera.aperture && (!camera.lensRadius || zero(*camera.lensRadius)))
+        warnings.push_back("camera.blades: " + std::to_string(camera.blades) +
+                           " blades, but the camera has no lens (no aperture or lens_radius above 0): everything is sharp, the blades change nothing");
+    if (ext == ".exr")
+        for (const auto& [option, given] : {std::pair<std::string, bool>{"--view " + o.view, !o.view.empty()},
+                                            {"--look " + o.look, !o.look.empty()},
+                                            {"--exposure " + formatNumber(o.exposure), !std::isnan(o.exposure)}})
+            if (given) warnings.push_back(option + " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
+    const int spp = o.spp > 0 ? o.spp : scene.render.spp;
+    if (o.minSpp > spp)
+        warnings.push_back("--min-spp " + std::to_string(o.minSpp) + " is more than the " + std::to_string(spp) + " spp: every pixel takes " +
+                           std::to_string(spp) + " samples");
+    return warnings;
+}
+
 /// The sampling options given on the command line, for the provenance ("" when none).
 std::string samplingOverrides(const RenderOptions& o) {
     std::string text;
@@ -258,11 +281,11 @@ Command addRender(CLI::App& app) {
     c->add_option("--frames", o->frames, "Frames to render: N, A-B, A..B, A-B:STEP, comma-separated (default: all)");
     CLI::Option* chunk =
         c->add_option("--chunk", o->chunk, "Render only block K (0-based) of --chunk-size frames of the selection (a farm task)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(atLeastZero());
     CLI::Option* chunkFromEnv =
         c->add_flag("--chunk-from-env", o->chunkFromEnv, "Take --chunk from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX")->excludes(chunk);
     CLI::Option* chunkSize =
-        c->add_option("--chunk-size", o->chunkSize, "Frames per chunk (with --chunk or --chunk-from-env)")->check(CLI::PositiveNumber);
+        c->add_option("--chunk-size", o->chunkSize, "Frames per chunk (with --chunk or --chunk-from-env)")->check(aboveZero());
     chunk->needs(chunkSize);
     chunkFromEnv->needs(chunkSize);
     c->add_flag("--check", o->check,
@@ -275,7 +298,7 @@ Command addRender(CLI::App& app) {
     c->add_option("--resolution", o->resolution, "WIDTHxHEIGHT (default: the scene's)");
     c->add_option("--scale", o->scale, "Scale the resolution, e.g. 0.5")->check(CLI::Range(0.01, 16.0));
     c->add_option("--threads", o->threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
-    c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(CLI::NonNegativeNumber);
+    c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(atLeastZero());
     CLI::Option* overwrite =
         c->add_flag("--overwrite", o->overwrite, "Render every frame, also those whose file is up to date (default: skip them, resuming)");
     c->add_flag("--skip-existing", o->skipExisting, "Skip every frame whose file exists, without checking what made it")->excludes(overwrite);
@@ -290,20 +313,26 @@ Command addRender(CLI::App& app) {
         ->check(CLI::Range(0.0, 0.999999));
     c->add_option("--min-spp", o->minSpp, "Adaptive sampling: samples every pixel takes first (default: the scene's; 0: automatic)")->check(CLI::Range(0, 1 << 20));
     c->add_option("--clamp-indirect", o->clampIndirect, "Clamp each sample's indirect light to this (biased; 0: off; default: the scene's)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(atLeastZero());
     c->add_option("--filter-glossy", o->filterGlossy, "Roughen glossy lobes after a non-specular bounce to at least this roughness (biased; 0: off)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(atLeastZero());
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
-        ->check(CLI::PositiveNumber);
+        ->check(aboveZero());
     c->add_option("--max-time", o->maxTimeHours,
                   "Refuse a task whose samples would take more than this many hours of CPU time at 10 million samples a second per core "
                   "(default 168: 7 days)")
-        ->check(CLI::PositiveNumber);
+        ->check(aboveZero());
     c->add_flag("--denoise", o->denoise, "Denoise the beauty pass (NL-means with the albedo, normal and depth features; EXR keeps the noisy one as noisy.R/G/B)");
     addViewOptions(*c, o->view, o->look, o->exposure);
     c->add_option("--embree-isa", o->embreeIsa, "Pin Embree's instruction set (golden references use sse4.2)")
         ->check(CLI::IsMember({"sse2", "sse4.2", "avx", "avx2", "avx512"}));
-    return {c, [o](std::ostream& out, std::ostream& err) { return renderFrames(scene::loadScene(o->scene), *o, out, err); }};
+    return {c, [o](std::ostream& out, std::ostream& err) {
+                // --max-memory also bounds the child process that parses Assimp models (docs/SECURITY.md)
+                scene::ImporterLimits importer = scene::currentImporterLimits();
+                importer.memoryBytes = o->maxMemoryGiB * 1024.0 * 1024.0 * 1024.0;
+                scene::setImporterLimits(importer);
+                return renderFrames(scene::loadScene(o->scene), *o, out, err);
+            }};
 }
 
 ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string& view, const std::string& look, double exposure) {
@@ -319,15 +348,19 @@ ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string&
     return settings;
 }
 
-void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure) {
+void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure, bool fromScene) {
     std::vector<std::string> views, looks;
     for (const auto& entry : viewTransformNames()) views.emplace_back(entry.first);
     for (const auto& entry : lookNames()) looks.emplace_back(entry.first);
-    command.add_option("--view", view, "View transform of 8-bit output: standard, filmic, agx, khronos-neutral (default: the scene's render.view)")
+    // denoise has no scene: its defaults are the scene format's own (standard, none, 0)
+    const std::string of = fromScene ? "the scene's render." : "";
+    command.add_option("--view", view, "View transform of 8-bit output: standard, filmic, agx, khronos-neutral (default: " +
+                                           (fromScene ? of + "view" : std::string("standard")) + ")")
         ->check(CLI::IsMember(views));
-    command.add_option("--look", look, "Look: none, punchy, high-contrast, low-contrast (the last two: filmic only; default: the scene's)")
+    command.add_option("--look", look, "Look: none, punchy, high-contrast, low-contrast (the last two: filmic only; default: " +
+                                           (fromScene ? std::string("the scene's") : std::string("none")) + ")")
         ->check(CLI::IsMember(looks));
-    command.add_option("--exposure", exposure, "Exposure of 8-bit output in stops (default: the scene's render.exposure)")
+    command.add_option("--exposure", exposure, "Exposure of 8-bit output in stops (default: " + (fromScene ? of + "exposure" : std::string("0")) + ")")
         ->check(CLI::Range(-64.0, 64.0));
 }
 
@@ -414,6 +447,8 @@ int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, st
         for (const auto& warning : scene::degenerateSceneWarnings(scene)) err << "keyray: warning: " << escapeControl(warning) << "\n";
     if (!options.quiet)
         for (const auto& warning : scene.warnings) err << "keyray: warning: " << escapeControl(warning) << "\n";
+    if (!options.quiet)
+        for (const auto& warning : optionWarnings(scene, options, ext)) err << "keyray: warning: " << warning << "\n";
 
     // Temporaries of runs that were killed (SIGKILL, a power loss) are removed first
     if (!options.check) {

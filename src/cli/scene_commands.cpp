@@ -136,7 +136,7 @@ Command addEval(CLI::App& app) {
     command->add_option("scene", o->scene, "Scene file (.yaml)")->required();
     command->add_option("channel", o->channel, "Channel, e.g. camera.position, objects.ball.world_position")->required();
     command->add_option("--frames", o->frames, "FIRST-LAST (default: the scene's frames)");
-    command->add_option("--step", o->step, "Frame step; fractional steps give fractional frames")->capture_default_str()->check(CLI::PositiveNumber);
+    command->add_option("--step", o->step, "Frame step; fractional steps give fractional frames")->capture_default_str()->check(aboveZero());
     return {command, [o](std::ostream& out, std::ostream&) {
                 const scene::SceneDesc scene = scene::loadScene(o->scene);
                 const auto channels = scene::listChannels(scene);

@@ -48,7 +48,7 @@ Command addSplineDemo(CLI::App& app) {
     auto options = std::make_shared<SplineDemoOptions>();
     CLI::App* command = app.add_subcommand("spline-demo", "Print every interpolation of a set of keys as CSV");
     command->add_option("--keys", options->keys, "Keys as TIME:VALUE,TIME:VALUE,...")->capture_default_str();
-    command->add_option("--step", options->step, "Time step between rows")->capture_default_str()->check(CLI::PositiveNumber);
+    command->add_option("--step", options->step, "Time step between rows")->capture_default_str()->check(aboveZero());
     return {command, [options](std::ostream& out, std::ostream& err) {
         std::vector<anim::Key<double>> keys;
         std::string error;

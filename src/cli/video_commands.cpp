@@ -108,7 +108,7 @@ Command addTurntable(CLI::App& app) {
     auto o = std::make_shared<TurntableCommandOptions>();
     CLI::App* command = app.add_subcommand("turntable", "Render a seamless 360-degree turntable video of a model (.obj, .bpt, .gltf, .glb, .fbx, .dae, .ply, .stl, ...)");
     command->add_option("model", o->model, "The model: .obj, .bpt (Bezier patches), .gltf, .glb, or any format Assimp reads (.fbx, .dae, .ply, .stl, .3ds, ...)")->required();
-    command->add_option("-o,--output", o->output, "The video (.mp4 or .gif); the frames go beside it")->capture_default_str();
+    command->add_option("-o,--output", o->output, "The video: .mp4, .mov, .mkv (H.264, yuv420p) or .gif; its PNG frames go beside it, in a folder NAME_frames")->capture_default_str();
     command->add_option("--seconds", o->seconds, "Length of one turn (default: the model's animation's length when it has one, else 4)")
         ->check(CLI::Range(0.05, 3600.0));
     command->add_option("--animation", o->animation,

@@ -2,6 +2,7 @@
 
 #include <keyray/core/error.hpp>
 #include <keyray/core/paths.hpp>
+#include <keyray/core/signals.hpp>
 #include <keyray/core/text.hpp>
 #include <keyray/scene/deform.hpp>
 
@@ -15,7 +16,19 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtx/matrix_decompose.hpp>
 
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -26,6 +39,7 @@
 #include <sstream>
 #include <functional>
 #include <map>
+#include <new>
 #include <optional>
 #include <vector>
 
@@ -80,11 +94,9 @@ private:
 /// Assimp reads what it can of a cut ASCII PLY or STL and says nothing: the file's own structure is
 /// checked first (an ASCII STL ends with `endsolid`; an ASCII PLY has a line for each element its
 /// header declares).
-void checkComplete(const std::string& path) {
+void checkComplete(const std::string& path, const std::string& text) {
     const std::string ext = lowerExtension(path);
     if (ext != ".stl" && ext != ".ply") return;
-    std::ifstream in(path, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (ext == ".stl") {
         // ASCII when it starts with "solid" and has no NUL in its first 84 bytes (binary STL headers may start with "solid")
         const bool ascii = text.rfind("solid", 0) == 0 && text.find('\0') >= std::min<std::size_t>(84, text.size());
@@ -124,8 +136,18 @@ void checkComplete(const std::string& path) {
     if (text.find("format ascii") > header) return;  // binary: Assimp checks the sizes
     std::size_t present = 0;
     std::istringstream body(text.substr(text.find('\n', header) == std::string::npos ? text.size() : text.find('\n', header) + 1));
-    for (std::string line; std::getline(body, line);)
+    long lineNumber = number + 1;  // end_header's
+    for (std::string line; std::getline(body, line);) {
+        ++lineNumber;
         if (line.find_first_not_of(" \t\r") != std::string::npos) ++present;
+        // A NaN or infinite number: Assimp drops the triangles it touches and says only "No meshes remaining"
+        std::istringstream words(line);
+        for (std::string w; words >> w;) {
+            char* end = nullptr;
+            const double value = std::strtod(w.c_str(), &end);
+            if (end != w.c_str() && !std::isfinite(value)) fail(path + ":" + std::to_string(lineNumber), "expected finite numbers, got " + excerpt(w));
+        }
+    }
     if (present < declared)
         fail(path, "its header declares " + std::to_string(declared) + " elements, but only " + std::to_string(present) + " lines follow it: cut short?");
 }
@@ -147,6 +169,194 @@ void aiAssertViolation(const char* failedExpression, const char* file, int line)
 }  // namespace Assimp
 
 namespace keyray::scene {
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define KEYRAY_IMPORT_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define KEYRAY_IMPORT_SANITIZED 1
+#endif
+#endif
+
+#ifdef KEYRAY_IMPORT_SANITIZED
+extern "C" void __sanitizer_set_death_callback(void (*callback)());
+#endif
+
+namespace {
+
+ImporterLimits importerLimits;
+
+/// The address space the importer's child may add to the parent's: --max-memory when given, else the
+/// machine's physical memory
+double importerMemoryAllowance() {
+    if (importerLimits.memoryBytes > 0) return importerLimits.memoryBytes;
+    return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+}
+
+/// This process's address space now, in bytes (the first field of /proc/self/statm, in pages); 0 if unknown
+double addressSpaceNow() {
+    std::ifstream statm("/proc/self/statm");
+    double pages = 0;
+    return statm >> pages ? pages * double(sysconf(_SC_PAGE_SIZE)) : 0;
+}
+
+std::string signalName(int signal) {
+    switch (signal) {
+        case SIGSEGV: return "SIGSEGV";
+        case SIGBUS: return "SIGBUS";
+        case SIGABRT: return "SIGABRT";
+        case SIGFPE: return "SIGFPE";
+        case SIGILL: return "SIGILL";
+        case SIGKILL: return "SIGKILL";
+        case SIGXCPU: return "SIGXCPU";
+        case SIGTRAP: return "SIGTRAP";
+        case SIGSYS: return "SIGSYS";
+        default: return "signal " + std::to_string(signal);
+    }
+}
+
+/// How a child's exit status is told: its _exit codes besides 0
+constexpr int kChildOutOfMemory = 3, kChildFailed = 4;
+
+/// Runs \p parse (Assimp reading the model, nothing else) in a forked child first, so that a file
+/// that crashes Assimp 5.2 (a SIGSEGV in its Collada reader, a SIGBUS in its PLY reader: tests/bad/assimp/crash-*)
+/// or makes it run for ever kills only the child; the parent then imports the same bytes, which
+/// the child parsed to the end (Assimp is deterministic). Throws the file's "cannot be read" error
+/// when the child died by a signal, ran past its limits or exited otherwise than with 0.
+///
+/// fork() without exec in a process that may already run threads (TBB's workers, Embree's, a turntable
+/// or video that loads after rendering began): the child has only the thread that forked, and a lock
+/// another thread held at that moment stays held for ever in the child. So the child does only what
+/// does not take such locks: system calls (open, dup2, setrlimit, prctl, sigaction, _exit, all
+/// async-signal-safe), and Assimp's ReadFile, which allocates with malloc (glibc's fork takes and
+/// releases malloc's arena locks around the fork, so malloc works in the child), reads the file
+/// already in memory and the files it refers to (through keyray's own IOSystem: open and read), and
+/// uses no threads, TBB, Embree, OpenImageIO or a logger of its own (keyray installs none). The child
+/// never returns into keyray's code: every exception is caught and it ends with _exit, which runs
+/// no atexit handlers, static destructors or stdio flushes (the parent's buffered output is not
+/// written twice). Its stdout and stderr are /dev/null; it dies with the parent (PR_SET_PDEATHSIG).
+template <typename Parse>
+void parseInChild(const std::string& path, const Parse& parse) {
+    // Prepared before the fork: nothing in the child formats numbers or reads files of its own
+    const double allowance = importerMemoryAllowance();
+    [[maybe_unused]] const double before = addressSpaceNow();  // not under the sanitizers
+    const rlim_t cpu = rlim_t(std::max(1.0, std::ceil(importerLimits.cpuSeconds)));
+    const pid_t parent = getpid();
+    const pid_t pid = fork();
+    if (pid < 0) throw Error(ErrorKind::Internal, path + ": cannot start the importer's process: " + std::strerror(errno));
+    if (pid == 0) {
+        // The child: the crash signals get their default action (no handler of keyray's, the
+        // sanitizers' or libFuzzer's runs: a crash here is the importer's, not a finding), SIGINT and
+        // SIGTERM too (the parent stops the child itself)
+        for (int sig : {SIGSEGV, SIGBUS, SIGABRT, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGXCPU, SIGINT, SIGTERM, SIGUSR1}) {
+            struct sigaction action {};
+            action.sa_handler = SIG_DFL;
+            sigemptyset(&action.sa_mask);
+            sigaction(sig, &action, nullptr);
+        }
+#ifdef KEYRAY_IMPORT_SANITIZED
+        // A sanitizer's report in the child (an interceptor's) ends it with exit 1, not with
+        // libFuzzer's death callback, which would save the input as a finding of keyray's
+        __sanitizer_set_death_callback(nullptr);
+#endif
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (getppid() != parent) _exit(kChildFailed);  // the parent died before prctl
+        const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
+        if (null >= 0) {
+            dup2(null, STDOUT_FILENO);
+            dup2(null, STDERR_FILENO);
+        }
+        const struct rlimit noCore {0, 0};
+        setrlimit(RLIMIT_CORE, &noCore);
+        const struct rlimit cpuLimit {cpu, cpu + 1};  // SIGXCPU at the limit, SIGKILL a second later
+        setrlimit(RLIMIT_CPU, &cpuLimit);
+#ifndef KEYRAY_IMPORT_SANITIZED
+        // Not under the sanitizers: their shadow memory reserves terabytes of address space
+        if (before > 0) {
+            const auto bytes = rlim_t(std::min(before + allowance, 1e18));
+            const struct rlimit asLimit {bytes, bytes};
+            setrlimit(RLIMIT_AS, &asLimit);
+        }
+#endif
+        // Out of memory ends the child at once: Assimp catches std::bad_alloc itself (and would answer
+        // "cannot be read" with no limit left for the parent's import)
+        std::set_new_handler([] { _exit(kChildOutOfMemory); });
+        try {
+            parse();
+        } catch (const std::bad_alloc&) {
+            _exit(kChildOutOfMemory);
+        } catch (...) {
+            // Assimp refused the file (or an ai_assert failed): the parent gets the same answer, with its message
+        }
+        _exit(0);
+    }
+    // The parent waits, polling so that a SIGINT or SIGTERM (recorded by keyray's handler, which
+    // restarts interrupted calls) stops the child at once: killed and reaped, never left behind
+    // ... and, should the child wait for ever on something its CPU limit does not count (a lock that
+    // was held by another thread when it was forked), gives up after ten times that limit of real time
+    int status = 0;
+    auto pause = std::chrono::microseconds(50);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10 * cpu);
+    for (;;) {
+        const pid_t done = waitpid(pid, &status, WNOHANG);
+        if (done == pid) break;
+        if (done < 0 && errno != EINTR) throw Error(ErrorKind::Internal, path + ": waiting for the importer's process: " + std::strerror(errno));
+        const auto stop = [&] {
+            kill(pid, SIGKILL);
+            while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+        };
+        if (std::chrono::steady_clock::now() > deadline) {
+            stop();
+            fail(path, "cannot be read: the importer did not finish within " + std::to_string(10 * cpu) + " s on this file");
+        }
+        if (const int signal = stopSignal(); signal != 0) {
+            stop();
+            throw Error(ErrorKind::Data, path + ": not read: stopped by " + (signal == SIGINT ? "SIGINT" : "SIGTERM"));
+        }
+        std::this_thread::sleep_for(pause);
+        pause = std::min(pause * 2, std::chrono::microseconds(20000));
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+    std::ostringstream what;
+    if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGXCPU || WTERMSIG(status) == SIGKILL))
+        what << "the importer ran for more than " << cpu << " s of CPU time on this file";
+    else if (WIFSIGNALED(status)) what << "the importer crashed (" << signalName(WTERMSIG(status)) << ") on this file";
+    else if (WEXITSTATUS(status) == kChildOutOfMemory)
+        what << "the importer needed more than "
+             << (allowance < 1024.0 * 1024.0 * 1024.0 ? formatNumber(std::round(allowance / (1024.0 * 1024.0))) + " MiB"
+                                                        : formatNumber(std::round(allowance / (1024.0 * 1024.0 * 102.4)) / 10) + " GiB")
+             << " of memory for this file"
+             << (importerLimits.memoryBytes > 0 ? " (--max-memory)" : " (the machine's memory)");
+    else what << "the importer failed on this file (exit " << WEXITSTATUS(status) << ")";
+    fail(path, "cannot be read: " + what.str());
+}
+
+/// Formats whose Assimp readers open files named after the model's own name (MD3's skins, MD5's
+/// .md5anim, Half-Life MDL's texture and sequence files, Unreal's _d.3d and _a.3d) or list other
+/// model files (Irrlicht and LightWave scenes, Ogre's skeletons and materials): read by path, not
+/// from the bytes in memory (docs/SECURITY.md: the file may change between the child's read and the
+/// parent's)
+bool readByPath(const std::string& path) {
+    static const std::set<std::string> kByPath = {".md3", ".md5mesh", ".md5anim", ".md5camera", ".mdl", ".3d", ".uc",
+                                                  ".irr", ".lws", ".mesh", ".xml"};
+    return kByPath.count(lowerExtension(path)) > 0;
+}
+
+/// The whole file, read once: the pre-checks, the child and the parent's import all see these bytes
+std::string fileBytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) throw Error(ErrorKind::Io, path + ": cannot be read: " + std::strerror(errno));
+    return bytes;
+}
+
+}  // namespace
+
+void setImporterLimits(const ImporterLimits& limits) { importerLimits = limits; }
+
+const ImporterLimits& currentImporterLimits() { return importerLimits; }
+
 namespace {
 
 /// The file read by Assimp, triangulated, with points and lines dropped, identical vertices joined, UVs
@@ -156,9 +366,9 @@ class Reader {
 public:
     Reader(const std::string& path, const shapes::Smoothing& smoothing) : path_(path) {
         requireReadableFile(path);
-        std::error_code ec;
-        if (fs::file_size(path, ec) == 0 && !ec) fail(path, "is empty (0 bytes)");
-        checkComplete(path);
+        bytes_ = fileBytes(path);
+        if (bytes_.empty()) fail(path, "is empty (0 bytes)");
+        checkComplete(path, bytes_);
         auto* io = new ContainedIOSystem(path);  // owned by the importer
         importer_.SetIOHandler(io);
         importer_.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -172,8 +382,20 @@ public:
         } else {
             flags |= aiProcess_GenNormals;
         }
+        // The same importer, flags and bytes in the child (a copy made by fork) and here
+        const std::string hint = lowerExtension(path).substr(1);
+        const bool byPath = readByPath(path) || hint.size() > Assimp::Importer::MaxLenHint;
+        const auto read = [&] {
+            try {
+                return byPath ? importer_.ReadFile(path, flags) : importer_.ReadFileFromMemory(bytes_.data(), bytes_.size(), flags, hint.c_str());
+            } catch (...) {
+                importer_.SetIOHandler(io);  // an exception left ReadFileFromMemory's own IOSystem in place of ours
+                throw;
+            }
+        };
+        parseInChild(path, read);
         try {
-            scene_ = importer_.ReadFile(path, flags);
+            scene_ = read();
         } catch (const std::exception& e) {
             fail(path, "cannot be read: " + assimpMessage(e.what()));
         }
@@ -188,6 +410,7 @@ public:
 
 private:
     std::string path_;
+    std::string bytes_;
     Assimp::Importer importer_;
     const aiScene* scene_ = nullptr;
 };

@@ -157,8 +157,16 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
     if (const Node* n = map.get("textures")) r.textures = boolean(L, *n, map.path("textures"));
     if (const Node* n = map.get("shutter")) r.shutter = readShutter(L, *n, map.path("shutter"));
     if (const Node* n = map.get("motion_steps")) {
-        if (!(n->kind == Kind::Scalar && n->text == "auto"))
-            r.motionSteps = int(integerIn(L, *n, map.path("motion_steps"), 2, RenderSettings::kMaxMotionSteps));
+        if (!(n->kind == Kind::Scalar && n->text == "auto")) {
+            // The error names auto too (integerIn's names only the numbers)
+            char* end = nullptr;
+            const double steps = n->kind == Kind::Scalar ? std::strtod(n->text.c_str(), &end) : 0;
+            if (n->kind != Kind::Scalar || end == n->text.c_str() || *end != '\0' || !(steps >= 2 && steps <= RenderSettings::kMaxMotionSteps) ||
+                steps != std::floor(steps))
+                L.fail(*n, map.path("motion_steps"),
+                       "expected auto or a whole number from 2 to " + std::to_string(RenderSettings::kMaxMotionSteps) + ", got " + describe(*n));
+            r.motionSteps = int(steps);
+        }
     }
     if (const Node* n = map.get("texture_cache_mb")) {
         r.textureCacheMb = number(L, *n, map.path("texture_cache_mb"));

@@ -63,6 +63,20 @@ TEST(Help, TopicPrintsTheCommandsHelp) {
     }
 }
 
+TEST(Help, OptionTextsSayWhatTheCommandDoes) {
+    // denoise has no scene: its view defaults are the format's own, not "the scene's"
+    const std::string denoise = runCli({"denoise", "--help"}).out;
+    EXPECT_EQ(denoise.find("scene"), std::string::npos) << denoise;
+    EXPECT_NE(denoise.find("(default: standard)"), std::string::npos) << denoise;
+    EXPECT_NE(runCli({"render", "--help"}).out.find("(default: the scene's render.view)"), std::string::npos);
+    // turntable -o: every container it writes
+    EXPECT_NE(runCli({"turntable", "--help"}).out.find("The video: .mp4, .mov, .mkv (H.264, yuv420p) or .gif"), std::string::npos);
+    // A number's range as it is, not CLI11's DBL_MAX
+    const Result negative = runCli({"render", "s.yaml", "--filter-glossy", "-0.5"});
+    EXPECT_EQ(negative.code, kExitUsage);
+    EXPECT_EQ(negative.err, "keyray: --filter-glossy: expected a number of 0 or more, got -0.5\nRun 'keyray --help' for usage.\n");
+}
+
 TEST(Help, UnknownTopicIsAUsageErrorListingTheTopics) {
     const Result unknown = runCli({"help", "frobnicate"});
     EXPECT_EQ(unknown.code, kExitUsage);

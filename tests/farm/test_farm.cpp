@@ -177,7 +177,7 @@ TEST(FarmRender, CheckTellsMissingStaleAndUpToDateAndRendersNothing) {
                                  "to render: frames 3-4; up to date: 2 of 4\n";
     EXPECT_EQ(check.out.substr(0, expected.size()), expected);
     EXPECT_TRUE(std::regex_search(check.out, std::regex("\nmemory: geometry 0\\.9 KiB \\(14 triangles in 2 shapes; building it with Embree "
-                                                        "\\(device and BVHs\\) added [0-9.]+ [KM]iB to the process\\), film 549\\.0 KiB \\(64x36\\), total about [0-9.]+ [KM]iB\n$")))
+                                                        "\\(device and BVHs\\) added [0-9.]+ [KM]iB to the process\\), film 470\\.2 KiB \\(64x36\\), total about [0-9.]+ [KM]iB\n$")))
         << check.out;
     EXPECT_EQ(testing::names(dir.path()), (std::vector<std::string>{"f_1.png", "f_2.png", "f_3.png", "s.yaml"}));
     const auto done = runCli({"render", scene, "-o", pattern, "--frames", "1..2", "--check"});
@@ -245,7 +245,7 @@ TEST(FarmCheck, MemoryCountsTexturesUpToTheirCacheAndTheEnvironmentMap) {
     const std::vector<std::string> args{"render", helmet, "-o", dir.file("f_####.png"), "--frames", "13", "--resolution", "64x36", "--check"};
     const auto check = runCli(args);
     EXPECT_EQ(check.code, 0) << check.err;
-    EXPECT_TRUE(std::regex_search(check.out, std::regex(", film 549\\.0 KiB \\(64x36\\), textures up to 64\\.0 MiB \\(64\\.0 MiB with their MIP "
+    EXPECT_TRUE(std::regex_search(check.out, std::regex(", film 470\\.2 KiB \\(64x36\\), textures up to 64\\.0 MiB \\(64\\.0 MiB with their MIP "
                                                         "levels, a cache of 256\\.0 MiB: render\\.texture_cache_mb\\), environment map 10\\.0 MiB "
                                                         "\\(1024x512\\), total about [0-9.]+ MiB\n$")))
         << check.out;

@@ -328,10 +328,10 @@ TEST(EnvironmentMapBackground, HiddenFromTheCameraButStillLighting) {
     const Film film = renderer.render(1, stats);
     const Pixel& corner = film.at(0, 0);
     EXPECT_EQ(corner.coverage, 0);
-    EXPECT_NEAR(corner.radiance.x / corner.samples, 0.1f, 1e-5f);
-    EXPECT_NEAR(corner.radiance.z / corner.samples, 0.3f, 1e-5f);
+    EXPECT_NEAR(corner.radiance.x / float(corner.samples), 0.1f, 1e-5f);
+    EXPECT_NEAR(corner.radiance.z / float(corner.samples), 0.3f, 1e-5f);
     const Pixel& centre = film.at(8, 8);
-    EXPECT_NEAR(centre.radiance.x / centre.samples, 0.5f, 0.05f);  // the sphere is still lit by the map
+    EXPECT_NEAR(centre.radiance.x / float(centre.samples), 0.5f, 0.05f);  // the sphere is still lit by the map
 }
 
 TEST(EnvironmentMapCommand, RenderWarnsOnceAboutTexelsThatAreNotRadiance) {

@@ -15,6 +15,19 @@
 
 namespace keyray::scene {
 
+/// Limits of the child process that parses a model through Assimp before keyray imports it (a crash,
+/// hang or memory blow-up inside Assimp ends the child, and the file gets a "cannot be read" error).
+struct ImporterLimits {
+    double cpuSeconds = 60;  ///< CPU time of the child's parse
+    double memoryBytes = 0;  ///< address space the child may add (render --max-memory); 0: the machine's memory. Not under the sanitizers
+};
+
+/// Sets the limits for the imports that follow (keyray render sets memoryBytes from --max-memory).
+void setImporterLimits(const ImporterLimits& limits);
+
+/// The limits in force.
+const ImporterLimits& currentImporterLimits();
+
 /// True when keyray reads \p path through Assimp: its extension is one Assimp knows and not .obj, .bpt,
 /// .gltf or .glb.
 bool isAssimpFormat(const std::string& path);
