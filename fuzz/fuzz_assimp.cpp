@@ -7,8 +7,10 @@
 // Assimp parses each input first in keyray's child process (parseInChild): a crash, hang or sanitizer
 // report there is Assimp's, answered as the file's "cannot be read" error, not a finding. What is
 // fuzzed is keyray's own code around it: the PLY and STL pre-checks, the fork and wait, and the
-// conversion of the parent's aiScene. The child's CPU limit is 5 s here (keyray's is 60 s) so that a
-// hang inside Assimp is that answer, well inside libFuzzer's 10 s timeout.
+// conversion of the parent's aiScene. The child's CPU limit is 1 s here (keyray's is 60 s) so that a
+// hang inside Assimp is that answer, well inside libFuzzer's 10 s timeout: an input that parses just
+// under the limit is parsed four times (a child and the parent, for the mesh and for the hierarchy).
+// A 5 s limit let a 666-byte PLY that Assimp parses in 4.7 s of CPU time take 19 s in all.
 #include "fuzz_common.hpp"
 
 #include <keyray/scene/assimp_import.hpp>
@@ -17,7 +19,7 @@
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     keyray::scene::ImporterLimits limits;
-    limits.cpuSeconds = 5;
+    limits.cpuSeconds = 1;
     keyray::scene::setImporterLimits(limits);
     return 0;
 }

@@ -91,6 +91,54 @@ private:
     std::string model_;
 };
 
+/// An element of a PLY header: its name, count and property types (scalars: it has no list property)
+struct PlyElement {
+    std::string name;
+    std::size_t count = 0;
+    std::vector<std::string> types;
+    bool scalars = true;
+};
+
+/// A binary PLY's vertices, when they are its first element and of scalar properties: a NaN or infinite
+/// coordinate made Assimp drop the triangles and say only "No meshes remaining"
+void checkBinaryFinite(const std::string& path, const std::string& text, std::size_t start, const PlyElement& vertex) {
+    if (vertex.name != "vertex" || !vertex.scalars || start == 0) return;
+    const bool big = text.find("format binary_big_endian") < start;
+    static const std::map<std::string, std::size_t> kSizes = {{"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},
+                                                             {"ushort", 2}, {"int16", 2},  {"uint16", 2}, {"int", 4},     {"uint", 4},
+                                                             {"int32", 4},  {"uint32", 4}, {"float", 4},  {"float32", 4}, {"double", 8},
+                                                             {"float64", 8}};
+    std::vector<std::size_t> sizes;
+    std::vector<bool> reals;
+    for (const std::string& type : vertex.types) {
+        sizes.push_back(kSizes.at(type));
+        reals.push_back(type.find("float") == 0 || type == "double");
+    }
+    const std::uint16_t one = 1;
+    const bool swap = big != (*reinterpret_cast<const unsigned char*>(&one) == 0);  // the file's byte order is not this machine's
+    std::size_t at = start;
+    for (std::size_t v = 0; v < vertex.count; ++v)
+        for (std::size_t p = 0; p < sizes.size(); ++p) {
+            const std::size_t size = sizes[p];
+            if (at + size > text.size()) return;  // cut short: Assimp's own check
+            if (reals[p]) {
+                unsigned char bytes[8];
+                for (std::size_t b = 0; b < size; ++b) bytes[b] = static_cast<unsigned char>(text[at + (swap ? size - 1 - b : b)]);
+                double value = 0;
+                if (size == 4) {
+                    float f = 0;
+                    std::memcpy(&f, bytes, 4);
+                    value = f;
+                } else {
+                    std::memcpy(&value, bytes, 8);
+                }
+                if (!std::isfinite(value))
+                    fail(path, "vertex " + std::to_string(v) + ", property " + std::to_string(p) + ": expected a finite number, got " + formatNumber(value));
+            }
+            at += size;
+        }
+}
+
 /// Assimp reads what it can of a cut ASCII PLY or STL and says nothing: the file's own structure is
 /// checked first (an ASCII STL ends with `endsolid`; an ASCII PLY has a line for each element its
 /// header declares).
@@ -110,6 +158,7 @@ void checkComplete(const std::string& path, const std::string& text) {
         fail(path, "a PLY file whose 'end_header' is not a line of its own");
     // Every header line is one the format knows: a malformed one made Assimp 5.2 loop for ever (fuzz_assimp)
     std::istringstream lines(text.substr(0, header));
+    std::vector<PlyElement> elements;
     std::size_t declared = 0;
     long number = 0;
     for (std::string line; std::getline(lines, line);) {
@@ -132,8 +181,17 @@ void checkComplete(const std::string& path, const std::string& text) {
         const bool known = (number == 1 && line == "ply") || keyword == "format" || keyword == "comment" || keyword == "obj_info" || property || element;
         if (!known) fail(path + ":" + std::to_string(number), "expected a PLY header line (format, element, property, comment), got " + excerpt(line));
         if (keyword == "element") declared += std::size_t(std::min(count, 1e15));
+        // The first element's properties, while they are scalars (for the binary NaN check below)
+        if (element) elements.push_back({rest[0], std::size_t(std::min(count, 1e15)), {}, true});
+        if (property && elements.size() == 1) {
+            if (rest[0] == "list") elements[0].scalars = false;
+            else elements[0].types.push_back(rest[0]);
+        }
     }
-    if (text.find("format ascii") > header) return;  // binary: Assimp checks the sizes
+    if (text.find("format ascii") > header) {
+        checkBinaryFinite(path, text, text.find('\n', header) + 1, elements.empty() ? PlyElement{} : elements[0]);
+        return;  // Assimp checks the sizes
+    }
     std::size_t present = 0;
     std::istringstream body(text.substr(text.find('\n', header) == std::string::npos ? text.size() : text.find('\n', header) + 1));
     long lineNumber = number + 1;  // end_header's
@@ -227,8 +285,8 @@ constexpr int kChildOutOfMemory = 3, kChildFailed = 4;
 /// fork() without exec in a process that may already run threads (TBB's workers, Embree's, a turntable
 /// or video that loads after rendering began): the child has only the thread that forked, and a lock
 /// another thread held at that moment stays held for ever in the child. So the child does only what
-/// does not take such locks: system calls (open, dup2, setrlimit, prctl, sigaction, _exit, all
-/// async-signal-safe), and Assimp's ReadFile, which allocates with malloc (glibc's fork takes and
+/// does not take such locks: system calls (close_range, open, dup2, setrlimit, prctl, sigaction,
+/// _exit, all async-signal-safe), and Assimp's ReadFile, which allocates with malloc (glibc's fork takes and
 /// releases malloc's arena locks around the fork, so malloc works in the child), reads the file
 /// already in memory and the files it refers to (through keyray's own IOSystem: open and read), and
 /// uses no threads, TBB, Embree, OpenImageIO or a logger of its own (keyray installs none). The child
@@ -261,10 +319,14 @@ void parseInChild(const std::string& path, const Parse& parse) {
 #endif
         prctl(PR_SET_PDEATHSIG, SIGKILL);
         if (getppid() != parent) _exit(kChildFailed);  // the parent died before prctl
+        // No descriptor of the parent's but 0-2 (an ffmpeg pipe, a frame being written, a lock), and
+        // stdout and stderr to /dev/null
+        close_range(3, ~0U, 0);
         const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
         if (null >= 0) {
             dup2(null, STDOUT_FILENO);
             dup2(null, STDERR_FILENO);
+            close(null);
         }
         const struct rlimit noCore {0, 0};
         setrlimit(RLIMIT_CORE, &noCore);

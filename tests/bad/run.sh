@@ -12,6 +12,7 @@
 #                 stdout-has: FAIL: compare/truncated.png: ...  (a line standard output must contain)
 #                 timeout: 10                                  (seconds; default 10, x5 under the sanitizers)
 #                 needs: non-root                              (as root: run as nobody, permissions do not apply to root)
+#                 needs: no-sanitizers                         (skipped under the sanitizers: an address-space limit)
 #                 env: KEYRAY_CONFINE=confine/jail             (variables for this case)
 set -u
 keyray=$(realpath "$1") source=$2 work=$3
@@ -36,6 +37,11 @@ for case in "${cases[@]}"; do
   limit=$(sed -n 's/^timeout: //p' "$file")
   vars=$(sed -n 's/^env: //p' "$file")
   limit=$(( ${limit:-10} * scale ))
+  if grep -q '^needs: no-sanitizers' "$file" && [ "$scale" -gt 1 ]; then
+    echo "SKIP $case (not under the sanitizers)"
+    skipped=$((skipped + 1))
+    continue
+  fi
   # Permissions do not apply to root: such a case runs as nobody (setpriv), or is skipped
   as=()
   if grep -q '^needs: non-root' "$file" && [ "$(id -u)" -eq 0 ]; then

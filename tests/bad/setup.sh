@@ -18,6 +18,12 @@ with open(f"{bad}/scene/keys-40k.yaml", "w") as f:
     f.write("keyray: 1\nmaterials:\n")
     for i in range(40000):
         f.write(f"  m{i}: {{}}\n")
+# A 5 MB PLY point cloud of 400,000 vertices: Assimp needs 5 to 10 MiB more for it (the importer's
+# child process and --max-memory)
+with open(f"{bad}/assimp/big.ply", "w") as f:
+    f.write("ply\nformat ascii 1.0\nelement vertex 400000\nproperty float x\nproperty float y\nproperty float z\nend_header\n")
+    for v in range(400000):
+        f.write(f"{v} 0 1\n")
 # 100 MB: refused before it is read
 with open(f"{bad}/scene/100mb.yaml", "w") as f:
     f.write("keyray: 1\n")

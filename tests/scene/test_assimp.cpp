@@ -314,5 +314,20 @@ TEST(AssimpFormats, WhichExtensionsGoToAssimp) {
     for (const char* f : {"a.obj", "a.bpt", "a.gltf", "a.glb", "a.yaml", "a"}) EXPECT_FALSE(isAssimpFormat(f)) << f;
 }
 
+// Assimp parses in a child process first: its crash (a SIGBUS in its PLY reader, found by fuzz_assimp)
+// ends the child, and this process gets the file's error
+TEST_F(AssimpTest, ImporterCrashIsAnErrorOfTheFileNotOfTheProcess) {
+    std::ifstream in(std::string(KEYRAY_SOURCE_DIR) + "/tests/bad/assimp/crash-ply.ply", std::ios::binary);
+    const std::string path = write("crash.ply", std::string(std::istreambuf_iterator<char>(in), {}));
+    ErrorKind kind = ErrorKind::Internal;
+    EXPECT_EQ(errorOf([&] { loadAssimpMesh(path); }, &kind), path + ": cannot be read: the importer crashed (SIGBUS) on this file");
+    EXPECT_EQ(kind, ErrorKind::Data);
+    // The same bytes parse again for a file that does not crash
+    EXPECT_EQ(loadAssimpMesh(write("tri.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"))
+                  ->indices.size(),
+              3u);
+}
+
 }  // namespace
 }  // namespace keyray::scene
