@@ -29,7 +29,7 @@
 #    THRESHOLDS "0.1 0.05 0.02", CEILING 512, REPEAT 1, SEED 1, KEYRAY build/keyray, BLENDER blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-skip=0 only= refs_only=0
+skip=0 only='' refs_only=0
 while [ $# -gt 0 ]; do
   case $1 in
     --skip-references) skip=1; shift ;;
