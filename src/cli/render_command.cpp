@@ -250,10 +250,14 @@ std::vector<std::string> optionWarnings(const scene::SceneDesc& scene, const Ren
                                             {"--look " + o.look, !o.look.empty()},
                                             {"--exposure " + formatNumber(o.exposure), !std::isnan(o.exposure)}})
             if (given) warnings.push_back(option + " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
+    if (ext == ".exr" && o.view.empty() && scene.render.view != ViewTransform::Standard)
+        warnings.push_back("render.view " + viewTransformName(scene.render.view) +
+                           " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
     const int spp = o.spp > 0 ? o.spp : scene.render.spp;
-    if (o.minSpp > spp)
-        warnings.push_back("--min-spp " + std::to_string(o.minSpp) + " is more than the " + std::to_string(spp) + " spp: every pixel takes " +
-                           std::to_string(spp) + " samples");
+    const int minSpp = o.minSpp > 0 ? o.minSpp : scene.render.minSpp;
+    if (minSpp > spp)
+        warnings.push_back((o.minSpp > 0 ? "--min-spp " : "render.min_spp ") + std::to_string(minSpp) + " is more than the " + std::to_string(spp) +
+                           " spp: every pixel takes " + std::to_string(spp) + " samples");
     return warnings;
 }
 

@@ -948,8 +948,11 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
         clip = nullptr;
         std::string names;
         for (const ModelClip& c : assimpClips(path)) names += (names.empty() ? "" : ", ") + ("'" + c.name + "'");
+        // By name first, then by index (`0`, or `clip0` as unnamed clips are listed)
         for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
-            if (escapeControl(scene.mAnimations[a]->mName.C_Str()) == animationName || "clip" + std::to_string(a) == animationName) clip = scene.mAnimations[a];
+            if (escapeControl(scene.mAnimations[a]->mName.C_Str()) == animationName) clip = scene.mAnimations[a];
+        for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
+            if ("clip" + std::to_string(a) == animationName || std::to_string(a) == animationName) clip = scene.mAnimations[a];
         if (!clip) throw ClipError(path + ": has no animation '" + escapeControl(animationName) + "' (it has " + names + ")");
     }
     const double ticks = clip->mTicksPerSecond > 0 ? clip->mTicksPerSecond : 25;

@@ -25,8 +25,11 @@ double ClipMix::clipTime(std::size_t i, double t) const {
 
 std::vector<double> ClipMix::weights(double t) const {
     std::vector<double> w(layers.size());
-    double sum = 0;
-    for (std::size_t i = 0; i < layers.size(); ++i) sum += w[i] = std::max(0.0, layers[i].weight.value(t));
+    double largest = 0, sum = 0;
+    for (std::size_t i = 0; i < layers.size(); ++i) largest = std::max(largest, w[i] = std::max(0.0, layers[i].weight.value(t)));
+    // Scaled by the largest first, so that weights near the largest double do not sum to infinity
+    if (largest > 0 && std::isfinite(largest))
+        for (double& x : w) sum += x /= largest;
     if (!(sum > 0)) {
         // Not reachable from a scene file (checkBlendWeights): the first clip alone
         std::fill(w.begin(), w.end(), 0.0);
@@ -108,6 +111,7 @@ std::optional<ClipProblem> checkBlendWeights(const std::vector<ClipLayer>& layer
         const anim::ScalarChannel& w = layers[i].weight;
         for (const auto& key : w.keys()) {
             if (!(key.value >= 0)) return ClipProblem{i, "weight", "a clip's weight must be 0 or more, not " + formatNumber(key.value)};
+            if (!std::isfinite(key.value)) return ClipProblem{i, "weight", "a clip's weight must be finite"};
             const anim::Interpolation kind = anim::segmentInterpolation(key, w.options());
             if (w.keys().size() > 1 && kind != anim::Interpolation::Linear && kind != anim::Interpolation::Step)
                 return ClipProblem{i, "weight", "an animated clip weight takes linear or step keys (a curve could dip below 0)"};
@@ -190,7 +194,9 @@ std::vector<ObjectDesc> importModel(const std::string& path, const std::string& 
     auto playing = [&](const std::string& animation) -> ClipInfo* {
         if (animation == "none" || infos.empty()) return nullptr;
         for (std::size_t a = 0; a < infos.size(); ++a)
-            if (animation.empty() || infos[a].name == animation || "clip" + std::to_string(a) == animation) return &infos[a];
+            if (animation.empty() || infos[a].name == animation) return &infos[a];
+        for (std::size_t a = 0; a < infos.size(); ++a)
+            if ("clip" + std::to_string(a) == animation || std::to_string(a) == animation) return &infos[a];
         return nullptr;
     };
     std::vector<ObjectDesc> objects;

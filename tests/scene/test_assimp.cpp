@@ -245,6 +245,14 @@ TEST_F(AssimpTest, ClipSelection) {
     EXPECT_EQ(errorOf([&] { scene("  - {name: thing, model: {file: wave.fbx, animation: Run}}\n"); }, &kind),
               "scene.yaml:4:54: objects[0].model.animation: " + file("wave.fbx") + ": has no animation 'Run' (it has 'Wave')");
     EXPECT_EQ(kind, ErrorKind::Data);
+    // By index as by name, alone and in a list (the docs promise both)
+    const SceneDesc byName = scene("  - {name: thing, model: {file: wave.fbx, animation: Wave}}\n");
+    for (const char* animation : {"0", "[{clip: 0}]"}) {
+        const SceneDesc byIndex = scene(std::string("  - {name: thing, model: {file: wave.fbx, animation: ") + animation + "}}\n");
+        for (double t : {0.5, 1.5})
+            EXPECT_EQ(worldTransforms(byIndex, t)[std::size_t(mover)], worldTransforms(byName, t)[std::size_t(mover)]) << animation << " at " << t;
+    }
+    EXPECT_NE(worldTransforms(byName, 0.5)[std::size_t(mover)], worldTransforms(still, 0.5)[std::size_t(mover)]);
 }
 
 TEST_F(AssimpTest, TexturesStayInsideTheModelsFolder) {

@@ -129,6 +129,9 @@ TEST_F(ClipsTest, ABlendWeighsTheClips) {
     expectNear(translationAt(weighted, "m/mover", 0.5), 0.7 * glm::dvec3(0.5, 0, 0) + 0.3 * glm::dvec3(0, 0, 1.5), 1e-12, "70/30");
     const double half45 = 22.5 * kDeg;
     EXPECT_NEAR(yAngleAt(weighted, "m/spin", 0.5), 2 * std::atan2(0.3 * std::sin(half45), 0.7 + 0.3 * std::cos(half45)), 1e-12);
+    // Weights near the largest double are a 50/50 blend too: no sum overflows to infinity
+    const SceneDesc huge = load("gltf: {file: walker.gltf, animation: {blend: [{clip: Walk, weight: 1e308}, {clip: Run, weight: 1e308}]}}");
+    expectNear(translationAt(huge, "m/mover", 0.5), {0.25, 0, 0.75}, 1e-12, "1e308 each");
     // Animated weights: Run's from 0 at frame 1 to 1 at frame 25 (1 s), Walk's 1 throughout
     const SceneDesc animated = load("gltf: {file: walker.gltf, animation: {blend: [Walk, {clip: Run, weight: {keys: [[1, 0], [25, 1]]}}]}}");
     expectNear(translationAt(animated, "m/mover", 0), {0, 0, 0}, 1e-12, "t=0");
