@@ -235,13 +235,8 @@ std::optional<LightBounds> LightSet::boundsOf(const Entry& entry) const {
 }
 
 float LightSet::infiniteSelection() const {
-    switch (sampler_) {
-        case scene::LightSamplerKind::Tree: return tree_.infinitePmf();
-        case scene::LightSamplerKind::Uniform: return 1.0f / float(lights_.size());
-        case scene::LightSamplerKind::All:
-        case scene::LightSamplerKind::Auto: break;
-    }
-    return 1;
+    // The tree chooses infinite lights beside it, alike from every point; the others as any light
+    return sampler_ == scene::LightSamplerKind::Tree ? tree_.infinitePmf() : selection(glm::vec3(0), glm::vec3(0), 0);
 }
 
 std::optional<SelectedLight> LightSet::pick(const glm::vec3& p, const glm::vec3& selectNormal, float u) const {

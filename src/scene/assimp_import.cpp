@@ -948,11 +948,9 @@ std::vector<ObjectDesc> importAssimp(const std::string& path, const std::string&
         clip = nullptr;
         std::string names;
         for (const ModelClip& c : assimpClips(path)) names += (names.empty() ? "" : ", ") + ("'" + c.name + "'");
-        // By name first, then by index (`0`, or `clip0` as unnamed clips are listed)
-        for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
-            if (escapeControl(scene.mAnimations[a]->mName.C_Str()) == animationName) clip = scene.mAnimations[a];
-        for (unsigned a = 0; a < scene.mNumAnimations && !clip; ++a)
-            if ("clip" + std::to_string(a) == animationName || std::to_string(a) == animationName) clip = scene.mAnimations[a];
+        std::vector<std::string> fileNames;
+        for (unsigned a = 0; a < scene.mNumAnimations; ++a) fileNames.push_back(escapeControl(scene.mAnimations[a]->mName.C_Str()));
+        if (const std::optional<std::size_t> a = findClip(fileNames, animationName)) clip = scene.mAnimations[*a];
         if (!clip) throw ClipError(path + ": has no animation '" + escapeControl(animationName) + "' (it has " + names + ")");
     }
     const double ticks = clip->mTicksPerSecond > 0 ? clip->mTicksPerSecond : 25;

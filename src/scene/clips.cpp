@@ -180,6 +180,14 @@ std::vector<ObjectDesc> mixClips(const ClipPlacement& placement,
     return objects;
 }
 
+std::optional<std::size_t> findClip(const std::vector<std::string>& names, const std::string& animation) {
+    for (std::size_t a = 0; a < names.size(); ++a)
+        if (names[a] == animation) return a;
+    for (std::size_t a = 0; a < names.size(); ++a)
+        if ("clip" + std::to_string(a) == animation || std::to_string(a) == animation) return a;
+    return std::nullopt;
+}
+
 std::vector<ObjectDesc> importModel(const std::string& path, const std::string& prefix, int parentIndex, int firstIndex,
                                     const ClipPlacement& placement, std::vector<ClipInfo>* clips, std::vector<std::string>* warnings,
                                     std::vector<LightDesc>* lights, std::vector<ModelCamera>* cameras) {
@@ -193,11 +201,11 @@ std::vector<ObjectDesc> importModel(const std::string& path, const std::string& 
     }
     auto playing = [&](const std::string& animation) -> ClipInfo* {
         if (animation == "none" || infos.empty()) return nullptr;
-        for (std::size_t a = 0; a < infos.size(); ++a)
-            if (animation.empty() || infos[a].name == animation) return &infos[a];
-        for (std::size_t a = 0; a < infos.size(); ++a)
-            if ("clip" + std::to_string(a) == animation || std::to_string(a) == animation) return &infos[a];
-        return nullptr;
+        if (animation.empty()) return &infos[0];
+        std::vector<std::string> names;
+        for (const ClipInfo& info : infos) names.push_back(info.name);
+        const std::optional<std::size_t> a = findClip(names, animation);
+        return a ? &infos[*a] : nullptr;
     };
     std::vector<ObjectDesc> objects;
     const bool placed = placement.speed != 1 || placement.offset != 0 || placement.loop;

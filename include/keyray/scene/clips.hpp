@@ -147,6 +147,10 @@ std::optional<ClipProblem> checkBlendWeights(const std::vector<ClipLayer>& layer
 std::vector<ObjectDesc> mixClips(const ClipPlacement& placement,
                                  const std::function<std::vector<ObjectDesc>(std::size_t layer, double& length)>& importLayer);
 
+/// Which of a model's clips, named \p names in the file's order, a scene's `animation` value chooses: by
+/// name first, then by index (`2`, or `clip2` as unnamed clips are listed); none when nothing matches.
+std::optional<std::size_t> findClip(const std::vector<std::string>& names, const std::string& animation);
+
 /// The objects of any model file keyray imports (glTF by importGltf, the rest by importAssimp: see their
 /// headers for \p prefix, \p parentIndex and \p firstIndex) with \p placement's clips: one placed clip,
 /// or a list or blend mixed by mixClips. \p clips, when given, receives the file's clips with their
