@@ -170,6 +170,7 @@ public:
             rng_ = Rng(seed_, frameKey_, pixel, std::uint64_t(sample));
         } else {
             mortonIndex_ = (sobol::encodeMorton2(std::uint32_t(x), std::uint32_t(y)) << log2Spp_) | std::uint64_t(sample);
+            if (pixel != pixel_) cached_[0] = cached_[1] = 0;
         }
         pixel_ = pixel;
     }
@@ -220,27 +221,51 @@ private:
     /// The Sobol index of the current sample in the current dimension: the Morton index with its base-4
     /// digits permuted by a hash of the digits above them and the dimension, so that neighbouring pixels'
     /// samples come from different parts of the sequence (pbrt-v4's ZSobolSampler::GetSampleIndex).
-    std::uint32_t sampleIndex() const {
-        static constexpr std::uint8_t kPermutations[24][4] = {
-            {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 2, 1}, {0, 3, 1, 2}, {1, 0, 2, 3}, {1, 0, 3, 2},
-            {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 2, 0}, {1, 3, 0, 2}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 0, 1, 3}, {2, 0, 3, 1},
-            {2, 3, 0, 1}, {2, 3, 1, 0}, {3, 1, 2, 0}, {3, 1, 0, 2}, {3, 2, 1, 0}, {3, 2, 0, 1}, {3, 0, 2, 1}, {3, 0, 1, 2}};
-        const bool oddPower = log2Spp_ & 1;
+    /// The digits above the sample number's depend only on the pixel and the dimension: they are worked
+    /// out once per pixel and dimension (the first kCachedDimensions), and a sample permutes only its
+    /// own few digits (the hashes were most of the sampler's time).
+    std::uint32_t sampleIndex() {
         const std::uint64_t dimensionSalt = 0x55555555ull * std::uint64_t(std::uint32_t(dimension_));
+        const int oddPower = log2Spp_ & 1;
+        // Digit i sits at bit 2i - oddPower; those at or above log2Spp_ are the pixel's
+        const int firstPixelDigit = (log2Spp_ + oddPower) / 2;
         std::uint64_t index = 0;
-        for (int i = base4Digits_ - 1; i >= (oddPower ? 1 : 0); --i) {
-            const int shift = 2 * i - (oddPower ? 1 : 0);
-            const std::uint64_t digit = (mortonIndex_ >> shift) & 3u;
-            const std::uint64_t higher = mortonIndex_ >> (shift + 2);
-            const std::uint64_t p = (splitMix64Finalize(higher ^ dimensionSalt) >> 24) % 24;
-            index |= std::uint64_t(kPermutations[p][digit]) << shift;
+        if (dimension_ >= 0 && dimension_ < kCachedDimensions) {
+            const std::uint64_t bit = std::uint64_t(1) << (dimension_ & 63);
+            std::uint64_t& word = cached_[dimension_ >> 6];
+            if (!(word & bit)) {
+                pixelIndex_[dimension_] = std::uint32_t(permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt));
+                word |= bit;
+            }
+            index = pixelIndex_[dimension_];
+        } else {
+            index = permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt);
         }
+        index |= permutedDigits(oddPower, firstPixelDigit, dimensionSalt);
         if (oddPower) index |= (mortonIndex_ & 1u) ^ (splitMix64Finalize((mortonIndex_ >> 1) ^ dimensionSalt) & 1u);
         // The generator matrices are upper triangular: index bits past the 32nd change a value only
         // below 2^-32, so the low 32 bits give the same float (frames of 2^50 samples fit the 64 bits)
         return std::uint32_t(index);
     }
+    /// The Morton index's base-4 digits [first, end), each permuted by the hash of the digits above it.
+    std::uint64_t permutedDigits(int first, int end, std::uint64_t dimensionSalt) const {
+        static constexpr std::uint8_t kPermutations[24][4] = {
+            {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 2, 1}, {0, 3, 1, 2}, {1, 0, 2, 3}, {1, 0, 3, 2},
+            {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 2, 0}, {1, 3, 0, 2}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 0, 1, 3}, {2, 0, 3, 1},
+            {2, 3, 0, 1}, {2, 3, 1, 0}, {3, 1, 2, 0}, {3, 1, 0, 2}, {3, 2, 1, 0}, {3, 2, 0, 1}, {3, 0, 2, 1}, {3, 0, 1, 2}};
+        const int oddPower = log2Spp_ & 1;
+        std::uint64_t index = 0;
+        for (int i = end - 1; i >= first; --i) {
+            const int shift = 2 * i - oddPower;
+            const std::uint64_t digit = (mortonIndex_ >> shift) & 3u;
+            const std::uint64_t higher = mortonIndex_ >> (shift + 2);
+            const std::uint64_t p = (splitMix64Finalize(higher ^ dimensionSalt) >> 24) % 24;
+            index |= std::uint64_t(kPermutations[p][digit]) << shift;
+        }
+        return index;
+    }
 
+    static constexpr int kCachedDimensions = 128;
     scene::SamplerKind kind_;
     std::uint64_t seed_, frameKey_, width_;
     std::uint64_t scrambleSeed_ = 0;
@@ -251,6 +276,8 @@ private:
     std::uint64_t mortonIndex_ = 0;
     Rng rng_{0, 0, 0, 0};
     glm::vec2 rotation_{0};
+    std::uint64_t cached_[2] = {0, 0};  ///< which dimensions' pixel digits pixelIndex_ holds
+    std::uint32_t pixelIndex_[kCachedDimensions];
 };
 
 }  // namespace keyray::render
