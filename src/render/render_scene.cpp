@@ -609,26 +609,30 @@ void RenderScene::completeHit(const glm::vec3& origin, const glm::vec3& directio
     hit.tangent = glm::vec4(0);
     glm::vec3 objectTangent(0);
     float handedness = 1;
+    // Texture coordinates, their derivatives, the tangent and the colour only where textures read them
+    const bool attributes = !textures_ || textures_->textured(instance.object);
     if (!p.sphere) {
         const TriangleMesh& m = p.mesh;
         const unsigned* tri = &m.indices[3 * std::size_t(primitive)];
         const float w = 1 - u - v;
         objectShading = glm::normalize(w * m.normals[tri[0]] + u * m.normals[tri[1]] + v * m.normals[tri[2]]);
         hit.twoSided = m.twoSided;
-        const shapes::VertexAttributes& a = m.attributes;
-        surfaceUv(m, primitive, u, v, hit.uv);
-        if (!a.colors.empty()) hit.color = w * a.colors[tri[0]] + u * a.colors[tri[1]] + v * a.colors[tri[2]];
-        if (!a.tangents.empty()) {
-            objectTangent = glm::vec3(w * a.tangents[tri[0]] + u * a.tangents[tri[1]] + v * a.tangents[tri[2]]);
-            handedness = a.tangents[tri[0]].w;
+        if (attributes) {
+            const shapes::VertexAttributes& a = m.attributes;
+            surfaceUv(m, primitive, u, v, hit.uv);
+            if (!a.colors.empty()) hit.color = w * a.colors[tri[0]] + u * a.colors[tri[1]] + v * a.colors[tri[2]];
+            if (!a.tangents.empty()) {
+                objectTangent = glm::vec3(w * a.tangents[tri[0]] + u * a.tangents[tri[1]] + v * a.tangents[tri[2]]);
+                handedness = a.tangents[tri[0]].w;
+            }
+            if (!a.uv[0].empty()) {
+                const TriangleDerivatives d = triangleDerivatives(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]],
+                                                                  a.uv[0][tri[0]], a.uv[0][tri[1]], a.uv[0][tri[2]]);
+                hit.dpdu = linear * d.dpdu;
+                hit.dpdv = linear * d.dpdv;
+            }
         }
-        if (!a.uv[0].empty()) {
-            const TriangleDerivatives d = triangleDerivatives(m.positions[tri[0]], m.positions[tri[1]], m.positions[tri[2]],
-                                                              a.uv[0][tri[0]], a.uv[0][tri[1]], a.uv[0][tri[2]]);
-            hit.dpdu = linear * d.dpdu;
-            hit.dpdv = linear * d.dpdv;
-        }
-    } else {
+    } else if (attributes) {
         const glm::vec3 n = objectGeometric;
         hit.uv[0] = sphereUv(n);
         const float theta = hit.uv[0].y * kPi;
@@ -691,12 +695,12 @@ float rayHash(float ox, float oy, float oz, float dx, float dy, float dz, unsign
 
 void RenderScene::alphaFilter(const RTCFilterFunctionNArguments* args) {
     const auto* self = static_cast<const RenderScene*>(args->geometryUserPtr);
-    if (!self->alpha_) return;
+    if (!self->textures_) return;
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         const unsigned instanceIndex = RTCHitN_instID(args->hit, args->N, i, 0);
         const Instance& instance = self->instances_[instanceIndex];
-        if (!self->alpha_->hasAlpha(instance.object)) continue;
+        if (!self->textures_->hasAlpha(instance.object)) continue;
         const unsigned primitive = RTCHitN_primID(args->hit, args->N, i);
         glm::vec2 uv[2];
         surfaceUv(self->prototypes_[std::size_t(instance.prototype)].mesh, primitive, RTCHitN_u(args->hit, args->N, i),
@@ -704,7 +708,7 @@ void RenderScene::alphaFilter(const RTCFilterFunctionNArguments* args) {
         const float u = rayHash(RTCRayN_org_x(args->ray, args->N, i), RTCRayN_org_y(args->ray, args->N, i), RTCRayN_org_z(args->ray, args->N, i),
                                 RTCRayN_dir_x(args->ray, args->N, i), RTCRayN_dir_y(args->ray, args->N, i), RTCRayN_dir_z(args->ray, args->N, i),
                                 instanceIndex, primitive);
-        if (!self->alpha_->present(instance.object, uv, u)) args->valid[i] = 0;
+        if (!self->textures_->present(instance.object, uv, u)) args->valid[i] = 0;
     }
 }
 

@@ -92,7 +92,7 @@ Renderer::Renderer(const scene::SceneDesc& scene, RenderSettingsOverride setting
       renderScene_(std::make_unique<RenderScene>(scene, device_)),
       environmentMap_(loadEnvironmentMap(scene)),
       textures_(std::make_unique<SceneTextures>(scene, scene.render.textures && !settings.noTextures, scene.render.textureCacheMb)) {
-    renderScene_->setAlpha(textures_.get());
+    renderScene_->setTextures(textures_.get());
 }
 
 Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress& progress, const StopCheck& stop) {

@@ -140,9 +140,12 @@ public:
     std::size_t prototypeCount() const { return prototypes_.size(); }
     /// Seconds spent building the prototypes' BVHs.
     double buildSeconds() const { return buildSeconds_; }
-    /// Where cut-out and blended surfaces get their alpha (scenes with such materials: every triangle
-    /// shape then has an Embree filter that asks it, for camera, bounce and shadow rays alike).
-    void setAlpha(const SceneTextures* textures) { alpha_ = textures; }
+    /// The scene's textures: where cut-out and blended surfaces get their alpha (scenes with such
+    /// materials: every triangle shape then has an Embree filter that asks it, for camera, bounce and
+    /// shadow rays alike), and which objects have textures or vertex colours. A hit on any other object
+    /// is not given texture coordinates, derivatives, tangent or colour (nothing would read them).
+    /// Without it every hit has them.
+    void setTextures(const SceneTextures* textures) { textures_ = textures; }
     /// The UV sets of a triangle shape's point (u, v) on triangle \p primitive (zero where it has none).
     static void surfaceUv(const TriangleMesh& mesh, unsigned primitive, float u, float v, glm::vec2 uv[2]);
 
@@ -188,7 +191,7 @@ private:
     bool committed_ = false;
     double buildSeconds_ = 0;
     bool alphaFilters_ = false;             // some object has a cut-out or blended material
-    const SceneTextures* alpha_ = nullptr;
+    const SceneTextures* textures_ = nullptr;
 };
 
 /// The world-from-object transform of an area light's instance: the unit quad (in XZ, normal +Y) or

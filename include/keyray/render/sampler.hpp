@@ -101,17 +101,32 @@ struct SecondDimensionBytes {
 };
 inline constexpr SecondDimensionBytes kSecondDimensionBytes{};
 
+/// The same table with every entry's bits reversed (a xor of reversed columns is the reversed xor).
+struct ReversedSecondDimensionBytes {
+    std::uint32_t table[4][256] = {};
+    constexpr ReversedSecondDimensionBytes() {
+        for (int k = 0; k < 4; ++k)
+            for (int b = 0; b < 256; ++b) table[k][b] = reverseBits32(kSecondDimensionBytes.table[k][b]);
+    }
+};
+inline constexpr ReversedSecondDimensionBytes kReversedSecondDimensionBytes{};
+
 /// The unscrambled 32-bit Sobol value of point \p index in dimension 0 or 1.
 constexpr std::uint32_t value(std::uint32_t index, int dimension) {
     if (dimension == 0) return reverseBits32(index);
     const auto& t = kSecondDimensionBytes.table;
     return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][index >> 24];
 }
+/// reverseBits32(value(index, dimension)), without reversing twice: dimension 0's value is the
+/// reversed index.
+constexpr std::uint32_t reversedValue(std::uint32_t index, int dimension) {
+    if (dimension == 0) return index;
+    const auto& t = kReversedSecondDimensionBytes.table;
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][index >> 24];
+}
 
-/// Hash-based Owen scrambling (Burley 2020's nested uniform scramble, pbrt-v4's FastOwenScrambler):
-/// each bit flipped by a hash of the bits above it.
-constexpr std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed) {
-    v = reverseBits32(v);
+/// owenScramble of a value given bit-reversed (the scramble works on the reversed bits).
+constexpr std::uint32_t owenScrambleReversed(std::uint32_t v, std::uint32_t seed) {
     v ^= v * 0x3d20adeau;
     v += seed;
     v *= (seed >> 16) | 1u;
@@ -119,6 +134,17 @@ constexpr std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed) {
     v ^= v * 0x53a22864u;
     return reverseBits32(v);
 }
+/// Hash-based Owen scrambling (Burley 2020's nested uniform scramble, pbrt-v4's FastOwenScrambler):
+/// each bit flipped by a hash of the bits above it.
+constexpr std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed) { return owenScrambleReversed(reverseBits32(v), seed); }
+
+/// owenScramble(value(index, dimension), seed), the Sobol value scrambled.
+constexpr std::uint32_t scrambledValue(std::uint32_t index, int dimension, std::uint32_t seed) {
+    return owenScrambleReversed(reversedValue(index, dimension), seed);
+}
+static_assert(scrambledValue(0x9e3779b9u, 0, 0x2545f491u) == owenScramble(value(0x9e3779b9u, 0), 0x2545f491u) &&
+                  scrambledValue(0x9e3779b9u, 1, 0x2545f491u) == owenScramble(value(0x9e3779b9u, 1), 0x2545f491u),
+              "the scramble of reversed values is the scramble of the values");
 
 /// A 32-bit value as a float of [0, 1).
 inline float toUnit(std::uint32_t v) { return std::min(float(v) * 0x1p-32f, 0x1.fffffep-1f); }
@@ -181,18 +207,17 @@ public:
 
     float get1D() {
         if (kind_ == scene::SamplerKind::Independent) return rng_.uniform();
-        const std::uint32_t index = sampleIndex();
-        const std::uint32_t hash = std::uint32_t(mix64(scrambleSeed_ ^ std::uint64_t(dimension_)));
+        std::uint64_t hash;
+        const std::uint32_t index = sampleIndex(hash);
         ++dimension_;
-        return sobol::toUnit(sobol::owenScramble(sobol::value(index, 0), hash));
+        return sobol::toUnit(sobol::scrambledValue(index, 0, std::uint32_t(hash)));
     }
     glm::vec2 get2D() {
         if (kind_ == scene::SamplerKind::Independent) return rng_.uniform2();
-        const std::uint32_t index = sampleIndex();
-        const std::uint64_t hash = mix64(scrambleSeed_ ^ std::uint64_t(dimension_));
+        std::uint64_t hash;
+        const std::uint32_t index = sampleIndex(hash);
         dimension_ += 2;
-        return {sobol::toUnit(sobol::owenScramble(sobol::value(index, 0), std::uint32_t(hash))),
-                sobol::toUnit(sobol::owenScramble(sobol::value(index, 1), std::uint32_t(hash >> 32)))};
+        return {sobol::toUnit(sobol::scrambledValue(index, 0, std::uint32_t(hash))), sobol::toUnit(sobol::scrambledValue(index, 1, std::uint32_t(hash >> 32)))};
     }
     /// The film offset's numbers (dimensions 0-1).
     glm::vec2 getPixel2D() {
@@ -223,8 +248,9 @@ private:
     /// samples come from different parts of the sequence (pbrt-v4's ZSobolSampler::GetSampleIndex).
     /// The digits above the sample number's depend only on the pixel and the dimension: they are worked
     /// out once per pixel and dimension (the first kCachedDimensions), and a sample permutes only its
-    /// own few digits (the hashes were most of the sampler's time).
-    std::uint32_t sampleIndex() {
+    /// own few digits (the hashes were most of the sampler's time). \p scramble is set to the
+    /// dimension's scrambling hash.
+    std::uint32_t sampleIndex(std::uint64_t& scramble) {
         const std::uint64_t dimensionSalt = 0x55555555ull * std::uint64_t(std::uint32_t(dimension_));
         const int oddPower = log2Spp_ & 1;
         // Digit i sits at bit 2i - oddPower; those at or above log2Spp_ are the pixel's
@@ -235,11 +261,14 @@ private:
             std::uint64_t& word = cached_[dimension_ >> 6];
             if (!(word & bit)) {
                 pixelIndex_[dimension_] = std::uint32_t(permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt));
+                scramble_[dimension_] = mix64(scrambleSeed_ ^ std::uint64_t(dimension_));
                 word |= bit;
             }
             index = pixelIndex_[dimension_];
+            scramble = scramble_[dimension_];
         } else {
             index = permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt);
+            scramble = mix64(scrambleSeed_ ^ std::uint64_t(dimension_));
         }
         index |= permutedDigits(oddPower, firstPixelDigit, dimensionSalt);
         if (oddPower) index |= (mortonIndex_ & 1u) ^ (splitMix64Finalize((mortonIndex_ >> 1) ^ dimensionSalt) & 1u);
@@ -278,6 +307,7 @@ private:
     glm::vec2 rotation_{0};
     std::uint64_t cached_[2] = {0, 0};  ///< which dimensions' pixel digits pixelIndex_ holds
     std::uint32_t pixelIndex_[kCachedDimensions];
+    std::uint64_t scramble_[kCachedDimensions];
 };
 
 }  // namespace keyray::render
