@@ -7,7 +7,10 @@
 #      diffuse spheres, a point light of radius 0; see its header), at SPPS samples per pixel, uniform.
 #      keyray/Cycles efficiency at equal error: each renderer's (seconds, relMSE) points on a log-log
 #      line, piecewise, and Cycles' time at keyray's error read off its line (marked * when outside
-#      Cycles' measured range, i.e. extrapolated).
+#      Cycles' measured range, i.e. extrapolated). Twice: keyray as it renders (like for like: neither
+#      denoises), and keyray with its denoiser (render --aovs, then keyray denoise, whose time counts),
+#      against the same Cycles renders (Debian 12's Cycles has no denoiser), which also get
+#      CYCLES_EXTRA_SPPS so that the denoised errors fall inside Cycles' measured range.
 #   2. The showcase, frame 24: keyray's scenes/showcase.yaml with adaptive sampling and its denoiser
 #      (render --aovs, then keyray denoise) against Cycles' bench/blender_cycles_showcase.py with its
 #      adaptive sampling and no denoiser (Debian 12's Blender 3.4.1 has none: no OpenImageDenoise), at the
@@ -26,6 +29,7 @@
 #   (--references-only: make the missing references and stop, e.g. niced while the machine is busy)
 #   (Cycles does not report the mean spp its adaptive sampling spent: '-' in the table)
 #   (default output/cycles-efficiency; environment: RES 320x180, THREADS 2, REF_SPP 1024, SPPS "4 16 64",
+#    CYCLES_EXTRA_SPPS "256" (turntable, Cycles only),
 #    THRESHOLDS "0.1 0.05 0.02", CEILING 512, REPEAT 1, SEED 1, KEYRAY build/keyray, BLENDER blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,7 +44,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 out=${1:-output/cycles-efficiency}
-res=${RES:-320x180} threads=${THREADS:-2} ref_spp=${REF_SPP:-1024} spps=${SPPS:-4 16 64}
+res=${RES:-320x180} threads=${THREADS:-2} ref_spp=${REF_SPP:-1024} spps=${SPPS:-4 16 64} cycles_extra=${CYCLES_EXTRA_SPPS-256}
 thresholds=${THRESHOLDS:-0.1 0.05 0.02} ceiling=${CEILING:-512} repeat=${REPEAT:-1} seed=${SEED:-1}
 keyray=${KEYRAY:-build/keyray} blender=${BLENDER:-blender}
 W=${res%x*} H=${res#*x}
@@ -84,6 +88,16 @@ same_picture() {  # KEYRAY_REFERENCE CYCLES_REFERENCE
   echo "-- the same picture? references' mean R G B: keyray $(means "$1"), Cycles $(means "$2");" \
     "relMSE of keyray's against Cycles': $(relmse "$1" "$2")"
 }
+# keyray_denoised RENDER.exr OUT.exr SCENE SETTING MEAN_SPP RENDER_S REFERENCE: denoises the render (its
+# --aovs) and records it, the render's seconds plus the denoiser's (best of REPEAT)
+keyray_denoised() {
+  local ms best_ms=''
+  for _ in $(seq "$repeat"); do
+    ms=$("$keyray" denoise "$1" -o "$2" --window 0 --quiet --stats | awk -F, 'NR > 1 { print $NF }')
+    if [ -z "$best_ms" ] || awk -v a="$ms" -v b="$best_ms" 'BEGIN { exit !(a < b) }'; then best_ms=$ms; fi
+  done
+  echo "keyray $3 $4 $5 $(awk -v s="$6" -v ms="$best_ms" 'BEGIN { print s + ms / 1000 }') - $(relmse "$2" "$7")" >>"$results"
+}
 # For Cycles "seconds" is its sampling time, the first field of cycles_render: reorder for best()
 cycles_timed() { local r; r=$(cycles_render "$@"); echo "$(echo "$r" | cut -d' ' -f2) $(echo "$r" | cut -d' ' -f1)"; }
 
@@ -99,6 +113,11 @@ if [ "$only" != showcase ]; then
     f=$out/turntable_keyray_$spp.exr
     read -r m s <<<"$(best keyray_render $tt 1 "$spp" "$seed" "$f")"
     echo "keyray turntable uniform $m $s $s $(relmse "$f" "$kref")" >>"$results"
+    f=$out/turntable_keyray_${spp}_aovs.exr
+    read -r m s <<<"$(best keyray_render $tt 1 "$spp" "$seed" "$f" --aovs)"
+    keyray_denoised "$f" "$out/turntable_keyray_${spp}_denoised.exr" turntable "uniform_$spp+denoise" "$m" "$s" "$kref"
+  done
+  [ $refs_only = 1 ] || for spp in $spps $cycles_extra; do
     f=$out/turntable_cycles_$spp.exr
     read -r total s <<<"$(best cycles_timed blender_cycles_turntable.py "$f" "$spp" "$W" "$H" 1 "$threads" "$seed")"
     echo "cycles turntable uniform $spp $s $total $(relmse "$f" "$cref")" >>"$results"
@@ -119,9 +138,7 @@ if [ "$only" != turntable ]; then
     f=$out/showcase_keyray_$t.exr
     read -r m s <<<"$(best keyray_render $sh $frame "$ceiling" "$seed" "$f" "${kfire[@]}" --noise-threshold "$t" --aovs)"
     echo "keyray showcase adaptive_$t $m $s $s $(relmse "$f" "$kref")" >>"$results"
-    d=$out/showcase_keyray_${t}_denoised.exr
-    ms=$("$keyray" denoise "$f" -o "$d" --window 0 --quiet --stats | awk -F, 'NR > 1 { print $NF }')
-    echo "keyray showcase adaptive_${t}+denoise $m $(awk -v s="$s" -v ms="$ms" 'BEGIN { print s + ms / 1000 }') - $(relmse "$d" "$kref")" >>"$results"
+    keyray_denoised "$f" "$out/showcase_keyray_${t}_denoised.exr" showcase "adaptive_${t}+denoise" "$m" "$s" "$kref"
     f=$out/showcase_cycles_$t.exr
     read -r total s <<<"$(best cycles_timed blender_cycles_showcase.py "$f" "$ceiling" "$W" "$H" "$threads" "$seed" "$t" 0 "${cfire[@]}" "${anim[@]}")"
     echo "cycles showcase adaptive_$t - $s $total $(relmse "$f" "$cref")" >>"$results"
@@ -133,8 +150,9 @@ python3 - "$results" <<'PY'
 import math, sys
 rows = [l.split() for l in open(sys.argv[1]) if l.strip()]
 def curve(renderer, scene, suffix=None):
-    pts = [(float(r[4]), float(r[6]), r[2]) for r in rows if r[0] == renderer and r[1] == scene
-           and (suffix is None or r[2].endswith(suffix) == (suffix != ""))]
+    # suffix None: every setting; "": the settings without a "+"; else those that end with it
+    pts = [(float(r[4]), float(r[6]), r[2], r[3]) for r in rows if r[0] == renderer and r[1] == scene
+           and (suffix is None or (r[2].endswith(suffix) if suffix else "+" not in r[2]))]
     return sorted(pts)
 def interp(pts, x, key):  # log-log, piecewise linear on the points sorted by key (0: seconds, 1: relMSE)
     p = sorted(pts, key=lambda q: q[key])
@@ -150,22 +168,24 @@ print("|---|---|---|---:|---:|---:|---:|---:|")
 for r in rows:
     s, e = float(r[4]), float(r[6])
     print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3] if r[3] == '-' else f'{float(r[3]):.1f}'} | {s:.3f} | {r[5] if r[0] == 'cycles' else '-'} | {e:.4g} | {1 / (e * s):.4g} |")
-k, c = curve("keyray", "turntable"), curve("cycles", "turntable")
-if k and c:
-    print("\nTurntable, equal error: Cycles' seconds at keyray's relMSE (log-log), and the efficiency ratio keyray / Cycles")
-    print("| keyray spp | relMSE | keyray s | Cycles s at that relMSE | keyray / Cycles |")
-    print("|---:|---:|---:|---:|---:|")
-    for (s, e, _), r in zip(k, [r for r in rows if r[0] == "keyray" and r[1] == "turntable"]):
+c = curve("cycles", "turntable")
+for suffix, title in (("", "keyray as it renders (neither denoises)"), ("+denoise", "keyray with its denoiser (Cycles has none here)")):
+    k = curve("keyray", "turntable", suffix)
+    if not (k and c): continue
+    print(f"\nTurntable, equal error, {title}: Cycles' seconds at keyray's relMSE (log-log), and the efficiency ratio keyray / Cycles")
+    print("| keyray setting | relMSE | keyray s | Cycles s at that relMSE | keyray / Cycles |")
+    print("|---|---:|---:|---:|---:|")
+    for s, e, name, spp in k:
         tc, out = interp(c, e, 1)
-        print(f"| {float(r[3]):.0f} | {e:.4g} | {s:.3f} | {tc:.3f}{'*' if out else ''} | **{tc / s:.2f}** |")
+        print(f"| {float(spp):.0f} spp{' + denoiser' if suffix else ''} | {e:.4g} | {s:.3f} | {tc:.3f}{'*' if out else ''} | **{tc / s:.2f}** |")
 k = curve("keyray", "showcase", "+denoise")
-k_raw = [p for p in curve("keyray", "showcase") if not p[2].endswith("+denoise")]
+k_raw = curve("keyray", "showcase", "")
 c = curve("cycles", "showcase")
 if k and c:
     print("\nShowcase, equal time: keyray's relMSE at Cycles' seconds (log-log), and Cycles' relMSE / keyray's")
     print("| Cycles threshold | Cycles s | Cycles relMSE | keyray adaptive + denoiser relMSE | ratio | keyray adaptive, no denoiser relMSE | ratio |")
     print("|---|---:|---:|---:|---:|---:|---:|")
-    for s, e, name in c:
+    for s, e, name, _ in c:
         kd, od = interp(k, s, 0)
         kr, orr = interp(k_raw, s, 0)
         print(f"| {name.split('_')[1]} | {s:.3f} | {e:.4g} | {kd:.4g}{'*' if od else ''} | **{e / kd:.2f}** | {kr:.4g}{'*' if orr else ''} | {e / kr:.2f} |")

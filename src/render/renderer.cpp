@@ -153,6 +153,11 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
     };
     const std::optional<MotionVectors> vectors =
         settings_.aovs ? std::optional<MotionVectors>(motionVectors(scene_, *renderScene_, frameNumber, width_, height_)) : std::nullopt;
+    // The motion vectors take each first hit back into its object's space: inverted once per still instance
+    std::vector<glm::mat4> objectFromWorld;
+    if (vectors)
+        for (const Instance& instance : renderScene_->instances())
+            objectFromWorld.push_back(instance.motionSteps <= 1 ? glm::inverse(instance.worldFromObject) : glm::mat4(0));
     const scene::PixelFilter filter = scene_.render.filter;
     const std::uint64_t frameKey = settings_.fixedNoise ? 0 : std::uint64_t(std::llround(frameNumber * 1024.0));
 
@@ -245,7 +250,9 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                                 if (first.hit && vectors && found[k]) {
                                     // The surface point in its object's space, then where that point is half a frame either side
                                     const unsigned i = hits[k].instance;
-                                    const glm::vec4 local = glm::inverse(renderScene_->worldFromObjectAt(i, times[k])) * glm::vec4(hits[k].position, 1);
+                                    const glm::mat4 inverse = renderScene_->instances()[i].motionSteps <= 1 ? objectFromWorld[i]
+                                                                                                            : glm::inverse(renderScene_->worldFromObjectAt(i, times[k]));
+                                    const glm::vec4 local = inverse * glm::vec4(hits[k].position, 1);
                                     const glm::vec2 motion = vectors->cameraAfter->project(glm::vec3(vectors->after[i] * local)) -
                                                              vectors->cameraBefore->project(glm::vec3(vectors->before[i] * local));
                                     if (std::isfinite(motion.x) && std::isfinite(motion.y)) *film.motionAt(bx + (k & 3), by + (k >> 2)) += motion;
