@@ -126,7 +126,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     } catch (const CLI::ParseError& e) {
         err << "keyray: " << e.what() << '\n';
         if (e.get_exit_code() == 0) return kExitOk;
-        err << "Run 'keyray --help' for usage.\n";
+        // A command's own mistakes are explained by that command's help
+        err << "Run 'keyray " << (argc > 1 && isCommand(argv[1]) ? std::string(argv[1]) + " " : std::string()) << "--help' for usage.\n";
         return kExitUsage;
     }
 

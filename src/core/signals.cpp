@@ -49,4 +49,21 @@ int stopSignal() { return receivedSignal; }
 
 int finishSignal() { return receivedFinish; }
 
+KeepChildStatus::KeepChildStatus() {
+    struct sigaction previous {};
+    if (sigaction(SIGCHLD, nullptr, &previous) != 0 || previous.sa_handler != SIG_IGN) return;
+    struct sigaction action {};
+    action.sa_handler = SIG_DFL;
+    sigemptyset(&action.sa_mask);
+    changed_ = sigaction(SIGCHLD, &action, nullptr) == 0;
+}
+
+KeepChildStatus::~KeepChildStatus() {
+    if (!changed_) return;
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGCHLD, &ignore, nullptr);
+}
+
 }  // namespace keyray

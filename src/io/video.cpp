@@ -199,7 +199,11 @@ void waitFor(pid_t pid, int& status, bool stoppable) {
     std::optional<std::chrono::steady_clock::time_point> stopped;
     for (;;) {
         const pid_t done = waitpid(pid, &status, WNOHANG);
-        if (done == pid || (done < 0 && errno != EINTR)) return;
+        if (done == pid) return;
+        if (done < 0 && errno != EINTR) {
+            status = W_EXITCODE(127, 0);  // no status to be had: never a success
+            return;
+        }
         if (stoppable && stopSignal() && !stopped) {
             ::kill(pid, SIGTERM);
             stopped = std::chrono::steady_clock::now();
@@ -227,6 +231,7 @@ int spawnAndWait(const std::string& program, const std::vector<std::string>& arg
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, outName.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, errName.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     pid_t pid = 0;
+    const KeepChildStatus keep;  // the program's status must reach waitpid
     const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     int status = 0;

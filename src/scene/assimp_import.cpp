@@ -300,20 +300,7 @@ void parseInChild(const std::string& path, const Parse& parse) {
     [[maybe_unused]] const double before = addressSpaceNow();  // not under the sanitizers
     const rlim_t cpu = rlim_t(std::max(1.0, std::ceil(importerLimits.cpuSeconds)));
     const pid_t parent = getpid();
-    // A SIGCHLD ignored by whoever started keyray would reap the child by itself (waitpid: ECHILD)
-    struct ChildrenReaped {
-        struct sigaction previous {};
-        bool changed = false;
-        ChildrenReaped() {
-            struct sigaction action {};
-            action.sa_handler = SIG_DFL;
-            sigemptyset(&action.sa_mask);
-            if (sigaction(SIGCHLD, nullptr, &previous) == 0 && previous.sa_handler == SIG_IGN) changed = sigaction(SIGCHLD, &action, nullptr) == 0;
-        }
-        ~ChildrenReaped() {
-            if (changed) sigaction(SIGCHLD, &previous, nullptr);
-        }
-    } const reaped;
+    const KeepChildStatus keep;  // the child's status must reach waitpid
     const pid_t pid = fork();
     if (pid < 0) throw Error(ErrorKind::Internal, path + ": cannot start the importer's process: " + std::strerror(errno));
     if (pid == 0) {

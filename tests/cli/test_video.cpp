@@ -199,6 +199,23 @@ TEST(Video, SigtermStopsFfmpegAndLeavesNoTemporaryVideoOrFolder) {
     EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1);  // ffmpeg reaped: no child left
 }
 
+TEST(Video, AProgramsFailureIsSeenWhenSigchldIsIgnored) {
+    // Started by a shell or service that ignores SIGCHLD, keyray must still see ffmpeg's exit status:
+    // the kernel would otherwise reap the child itself and waitpid fail (a failed encode passing as 0)
+    struct sigaction ignore {}, previous {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    ASSERT_EQ(sigaction(SIGCHLD, &ignore, &previous), 0);
+    std::string errors;
+    const int failed = io::runProgram("/bin/sh", {"-c", "exit 3"}, errors);
+    const int succeeded = io::runProgram("/bin/sh", {"-c", "exit 0"}, errors);
+    struct sigaction after {};
+    sigaction(SIGCHLD, &previous, &after);
+    EXPECT_EQ(failed, 3);
+    EXPECT_EQ(succeeded, 0);
+    EXPECT_EQ(after.sa_handler, SIG_IGN);  // put back as it was
+}
+
 TEST(Video, ArgumentsAreAVectorWithThePlayerFriendlyEncoding) {
     const auto args = io::ffmpegArguments("/a b/f_%04d.png", 5, 12, "/out dir/v.mp4", {});
     const std::vector<std::string> expected{"-hide_banner", "-loglevel", "error", "-y", "-framerate", "24", "-start_number", "5", "-i",

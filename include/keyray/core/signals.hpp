@@ -28,4 +28,19 @@ int stopSignal();
 /// SIGUSR1 when it was received since the guard was made (finish the current frame, then stop), or 0.
 int finishSignal();
 
+/// While it lives, a child's exit status waits for waitpid: a SIGCHLD that whoever started keyray set
+/// to SIG_IGN (inherited through exec) makes the kernel reap children itself, and waitpid then fails
+/// with ECHILD, the status lost (an ffmpeg that failed would pass for one that succeeded). The guard
+/// sets SIGCHLD to its default action where it was ignored, and puts it back afterwards.
+class KeepChildStatus {
+public:
+    KeepChildStatus();
+    ~KeepChildStatus();
+    KeepChildStatus(const KeepChildStatus&) = delete;
+    KeepChildStatus& operator=(const KeepChildStatus&) = delete;
+
+private:
+    bool changed_ = false;
+};
+
 }  // namespace keyray

@@ -95,7 +95,7 @@ struct Pbr {
             const float r = std::clamp(float(s.roughness), 0.0f, 1.0f);
             alpha_ = r * r;
             delta_ = alpha_ < kMirrorAlpha;
-            const float ior = std::max(1.0f, float(s.ior)), f = (ior - 1) / (ior + 1);
+            const float eta = std::max(1.0f, float(s.ior)), f = (eta - 1) / (eta + 1);
             f0_ = f * f;
         }
         BsdfFlags flags() const {
@@ -210,9 +210,9 @@ struct Pbr {
             const float fd = dielectricFresnel(wo.z);
             const float specular = std::max(0.02f, (1 - metallic_) * fd + metallic_ * mean(schlick(base_, wo.z)));
             const float diffuse = diffuseWeight() * (1 - fd) * mean(base_);
-            const float transmission = transmissionWeight() * (1 - fd) * mean(base_);
-            const float total = specular + diffuse + transmission;
-            return {specular / total, diffuse / total, transmission / total};
+            const float transmitted = transmissionWeight() * (1 - fd) * mean(base_);
+            const float total = specular + diffuse + transmitted;
+            return {specular / total, diffuse / total, transmitted / total};
         }
 
         glm::vec3 base_;
