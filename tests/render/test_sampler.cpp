@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -101,6 +102,60 @@ TEST(Sampler, ASamplesNumbersDependOnlyOnPixelSampleAndDimension) {
         EXPECT_EQ(a.time, c.time);
         EXPECT_EQ(a.lens, c.lens);
         EXPECT_EQ(b, fresh.get2D());
+    }
+}
+
+/// pbrt-v4's ZSobolSampler written out plainly, nothing kept between calls: the Morton index of the
+/// pixel and sample, its base-4 digits each permuted by a hash of the digits above it and the dimension,
+/// then Sobol dimension 0 or 1 Owen-scrambled by a hash of (seed, dimension)
+float referenceZSobol(int spp, int width, int height, std::uint64_t seed, std::uint64_t frameKey, int x, int y, int sample, int dimension,
+                      int component) {
+    static constexpr std::uint8_t kPermutations[24][4] = {
+        {0, 1, 2, 3}, {0, 1, 3, 2}, {0, 2, 1, 3}, {0, 2, 3, 1}, {0, 3, 2, 1}, {0, 3, 1, 2}, {1, 0, 2, 3}, {1, 0, 3, 2},
+        {1, 2, 0, 3}, {1, 2, 3, 0}, {1, 3, 2, 0}, {1, 3, 0, 2}, {2, 1, 0, 3}, {2, 1, 3, 0}, {2, 0, 1, 3}, {2, 0, 3, 1},
+        {2, 3, 0, 1}, {2, 3, 1, 0}, {3, 1, 2, 0}, {3, 1, 0, 2}, {3, 2, 1, 0}, {3, 2, 0, 1}, {3, 0, 2, 1}, {3, 0, 1, 2}};
+    int log2Spp = 0, log2Resolution = 0;
+    while ((1 << log2Spp) < spp) ++log2Spp;
+    while ((1 << log2Resolution) < std::max(width, height)) ++log2Resolution;
+    const int digits = log2Resolution + (log2Spp + 1) / 2;
+    const std::uint64_t morton = (sobol::encodeMorton2(std::uint32_t(x), std::uint32_t(y)) << log2Spp) | std::uint64_t(sample);
+    const bool odd = log2Spp & 1;
+    const std::uint64_t salt = 0x55555555ull * std::uint64_t(std::uint32_t(dimension));
+    std::uint64_t index = 0;
+    for (int i = digits - 1; i >= (odd ? 1 : 0); --i) {
+        const int shift = 2 * i - (odd ? 1 : 0);
+        const std::uint64_t p = (splitMix64Finalize((morton >> (shift + 2)) ^ salt) >> 24) % 24;
+        index |= std::uint64_t(kPermutations[p][(morton >> shift) & 3u]) << shift;
+    }
+    if (odd) index |= (morton & 1u) ^ (splitMix64Finalize((morton >> 1) ^ salt) & 1u);
+    const std::uint64_t hash = mix64(mix64(seed ^ mix64(frameKey ^ 0x5a0b01u)) ^ std::uint64_t(dimension));
+    const std::uint32_t seed32 = component == 0 ? std::uint32_t(hash) : std::uint32_t(hash >> 32);
+    return sobol::toUnit(sobol::owenScramble(sobol::value(std::uint32_t(index), component), seed32));
+}
+
+TEST(Sampler, ZSobolIsPbrtsSamplerWhateverTheOrderOfPixelsSamplesAndDimensions) {
+    // The sampler keeps each pixel's permuted digits per dimension: visited in any order, revisited after
+    // another pixel, past the dimensions it keeps (light dimensions far beyond), with odd and even
+    // powers of two, it draws the numbers of the plain algorithm
+    std::mt19937 random(11);
+    for (int spp : {1, 2, 8, 16, 100, 1024}) {
+        Sampler sampler(SamplerKind::ZSobol, spp, 320, 180, 7, 2048);
+        for (int trial = 0; trial < 400; ++trial) {
+            const int x = int(random() % 320), y = int(random() % 180), sample = int(random() % std::uint32_t(spp));
+            sampler.startPixelSample(x, y, sample);
+            for (int draw = 0; draw < 6; ++draw) {
+                const int choice = int(random() % 4);
+                const int d = choice == 0 ? int(random() % 64) : choice == 1 ? 126 + int(random() % 6) : choice == 2 ? (1 << 24) + 2 * int(random() % 100) : dims::kPixel;
+                sampler.seek(d);
+                if (random() % 2) {
+                    ASSERT_EQ(sampler.get1D(), referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
+                } else {
+                    const glm::vec2 v = sampler.get2D();
+                    ASSERT_EQ(v.x, referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
+                    ASSERT_EQ(v.y, referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 1)) << spp << " " << x << " " << y << " " << d;
+                }
+            }
+        }
     }
 }
 
