@@ -15,6 +15,7 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -234,7 +235,15 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                             PrimaryHit primary[8];
                             SurfaceHit hits[8];
                             bool found[8];
-                            renderScene_->intersect8(origins, directions, traced, hits, found, blur ? times : nullptr);
+                            // A packet of one or two rays (adaptive sampling's late passes, the image's edge)
+                            // costs as much as eight: those rays go one by one
+                            if (std::count(traced, traced + 8, 1) > 2) {
+                                renderScene_->intersect8(origins, directions, traced, hits, found, blur ? times : nullptr);
+                            } else {
+                                for (int k = 0; k < 8; ++k)
+                                    found[k] = traced[k] && renderScene_->intersect(origins[k], directions[k], std::numeric_limits<float>::infinity(), hits[k], true,
+                                                                                   blur ? times[k] : 0.0f);
+                            }
                             for (int k = 0; k < 8; ++k) {
                                 if (!valid[k]) continue;
                                 primary[k].found = found[k];
