@@ -10,7 +10,8 @@
 #      Cycles' measured range, i.e. extrapolated). Twice: keyray as it renders (like for like: neither
 #      denoises), and keyray with its denoiser (render --aovs, then keyray denoise, whose time counts),
 #      against the same Cycles renders (Debian 12's Cycles has no denoiser), which also get
-#      CYCLES_EXTRA_SPPS so that the denoised errors fall inside Cycles' measured range.
+#      CYCLES_EXTRA_SPPS so that the denoised errors fall inside Cycles' measured range. Then both
+#      renderers' adaptive sampling at TT_THRESHOLDS under the CEILING, each against the other's.
 #   2. The showcase, frame 24: keyray's scenes/showcase.yaml with adaptive sampling and its denoiser
 #      (render --aovs, then keyray denoise) against Cycles' bench/blender_cycles_showcase.py with its
 #      adaptive sampling and no denoiser (Debian 12's Blender 3.4.1 has none: no OpenImageDenoise), at the
@@ -29,7 +30,7 @@
 #   (--references-only: make the missing references and stop, e.g. niced while the machine is busy)
 #   (Cycles does not report the mean spp its adaptive sampling spent: '-' in the table)
 #   (default output/cycles-efficiency; environment: RES 320x180, THREADS 2, REF_SPP 1024, SPPS "4 16 64",
-#    CYCLES_EXTRA_SPPS "256" (turntable, Cycles only),
+#    CYCLES_EXTRA_SPPS "256" (turntable, Cycles only), TT_THRESHOLDS "0.2 0.1 0.05" (the turntable's adaptive runs),
 #    THRESHOLDS "0.1 0.05 0.02", CEILING 512, REPEAT 1, SEED 1, KEYRAY build/keyray, BLENDER blender)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,7 +45,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 out=${1:-output/cycles-efficiency}
-res=${RES:-320x180} threads=${THREADS:-2} ref_spp=${REF_SPP:-1024} spps=${SPPS:-4 16 64} cycles_extra=${CYCLES_EXTRA_SPPS-256}
+res=${RES:-320x180} threads=${THREADS:-2} ref_spp=${REF_SPP:-1024} spps=${SPPS:-4 16 64} cycles_extra=${CYCLES_EXTRA_SPPS-256} tt_thresholds=${TT_THRESHOLDS-0.2 0.1 0.05}
 thresholds=${THRESHOLDS:-0.1 0.05 0.02} ceiling=${CEILING:-512} repeat=${REPEAT:-1} seed=${SEED:-1}
 keyray=${KEYRAY:-build/keyray} blender=${BLENDER:-blender}
 W=${res%x*} H=${res#*x}
@@ -122,6 +123,15 @@ if [ "$only" != showcase ]; then
     read -r total s <<<"$(best cycles_timed blender_cycles_turntable.py "$f" "$spp" "$W" "$H" 1 "$threads" "$seed")"
     echo "cycles turntable uniform $spp $s $total $(relmse "$f" "$cref")" >>"$results"
   done
+  # Each renderer's adaptive sampling, under the same ceiling, at the same thresholds
+  [ $refs_only = 1 ] || for t in $tt_thresholds; do
+    f=$out/turntable_keyray_adaptive_$t.exr
+    read -r m s <<<"$(best keyray_render $tt 1 "$ceiling" "$seed" "$f" --noise-threshold "$t")"
+    echo "keyray turntable adaptive_$t $m $s $s $(relmse "$f" "$kref")" >>"$results"
+    f=$out/turntable_cycles_adaptive_$t.exr
+    read -r total s <<<"$(best cycles_timed blender_cycles_turntable.py "$f" "$ceiling" "$W" "$H" 1 "$threads" "$seed" "$t")"
+    echo "cycles turntable adaptive_$t - $s $total $(relmse "$f" "$cref")" >>"$results"
+  done
 fi
 
 if [ "$only" != turntable ]; then
@@ -149,9 +159,10 @@ fi
 python3 - "$results" <<'PY'
 import math, sys
 rows = [l.split() for l in open(sys.argv[1]) if l.strip()]
-def curve(renderer, scene, suffix=None):
-    # suffix None: every setting; "": the settings without a "+"; else those that end with it
-    pts = [(float(r[4]), float(r[6]), r[2], r[3]) for r in rows if r[0] == renderer and r[1] == scene
+def curve(renderer, scene, suffix=None, prefix=""):
+    # suffix None: every setting; "": the settings without a "+"; else those that end with it; and
+    # those that start with prefix
+    pts = [(float(r[4]), float(r[6]), r[2], r[3]) for r in rows if r[0] == renderer and r[1] == scene and r[2].startswith(prefix)
            and (suffix is None or (r[2].endswith(suffix) if suffix else "+" not in r[2]))]
     return sorted(pts)
 def interp(pts, x, key):  # log-log, piecewise linear on the points sorted by key (0: seconds, 1: relMSE)
@@ -160,7 +171,8 @@ def interp(pts, x, key):  # log-log, piecewise linear on the points sorted by ke
     if len(p) < 2: return float("nan"), True
     lo = 0 if x < p[0][key] else len(p) - 2 if x > p[-1][key] else max(i for i in range(len(p) - 1) if p[i][key] <= x)
     a, b = p[lo], p[lo + 1]
-    f = (math.log(x) - math.log(a[key])) / (math.log(b[key]) - math.log(a[key]))
+    span = math.log(b[key]) - math.log(a[key])
+    f = (math.log(x) - math.log(a[key])) / span if span else 0.0  # two equal points: either
     y = math.exp(math.log(a[other]) + f * (math.log(b[other]) - math.log(a[other])))
     return y, not (p[0][key] <= x <= p[-1][key])
 print("\n| renderer | scene | setting | mean spp | seconds (sampling) | Cycles' total seconds | relMSE | efficiency 1/(relMSE x s) |")
@@ -168,16 +180,18 @@ print("|---|---|---|---:|---:|---:|---:|---:|")
 for r in rows:
     s, e = float(r[4]), float(r[6])
     print(f"| {r[0]} | {r[1]} | {r[2]} | {r[3] if r[3] == '-' else f'{float(r[3]):.1f}'} | {s:.3f} | {r[5] if r[0] == 'cycles' else '-'} | {e:.4g} | {1 / (e * s):.4g} |")
-c = curve("cycles", "turntable")
-for suffix, title in (("", "keyray as it renders (neither denoises)"), ("+denoise", "keyray with its denoiser (Cycles has none here)")):
-    k = curve("keyray", "turntable", suffix)
-    if not (k and c): continue
-    print(f"\nTurntable, equal error, {title}: Cycles' seconds at keyray's relMSE (log-log), and the efficiency ratio keyray / Cycles")
-    print("| keyray setting | relMSE | keyray s | Cycles s at that relMSE | keyray / Cycles |")
-    print("|---|---:|---:|---:|---:|")
+cu, ca = curve("cycles", "turntable", "", "uniform"), curve("cycles", "turntable", "", "adaptive")
+for k, title in ((curve("keyray", "turntable", "", "uniform"), "uniform sampling, neither denoises"),
+                 (curve("keyray", "turntable", "", "adaptive"), "adaptive sampling, neither denoises"),
+                 (curve("keyray", "turntable", "+denoise"), "keyray uniform with its denoiser (Cycles has none here)")):
+    if not (k and cu): continue
+    print(f"\nTurntable, equal error, {title}: Cycles' seconds at keyray's relMSE (log-log), uniform and adaptive, and keyray's efficiency over Cycles'")
+    print("| keyray setting | mean spp | relMSE | keyray s | Cycles uniform s | keyray / Cycles uniform | Cycles adaptive s | keyray / Cycles adaptive |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     for s, e, name, spp in k:
-        tc, out = interp(c, e, 1)
-        print(f"| {float(spp):.0f} spp{' + denoiser' if suffix else ''} | {e:.4g} | {s:.3f} | {tc:.3f}{'*' if out else ''} | **{tc / s:.2f}** |")
+        tu, ou = interp(cu, e, 1)
+        ta, oa = interp(ca, e, 1) if ca else (float("nan"), False)
+        print(f"| {name} | {float(spp):.1f} | {e:.4g} | {s:.3f} | {tu:.3f}{'*' if ou else ''} | **{tu / s:.2f}** | {ta:.3f}{'*' if oa else ''} | **{ta / s:.2f}** |")
 k = curve("keyray", "showcase", "+denoise")
 k_raw = curve("keyray", "showcase", "")
 c = curve("cycles", "showcase")
