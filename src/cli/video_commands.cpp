@@ -153,6 +153,7 @@ Command addTurntable(CLI::App& app) {
                 if (!o->quiet)
                     err << "turntable: " << fs::path(o->model).filename().string() << " with " << model.up << " up ("
                         << (o->up == "auto" ? "auto: " : "") << model.upReason << "), frames in " << folder.lexically_normal().string() << "\n";
+                if (const std::string warning = scene::turntableRoundingWarning(t, model); !warning.empty()) err << "keyray: warning: " << warning << "\n";
                 const std::string yaml = scene::turntableScene(t, model);
                 if (!o->sceneOut.empty()) {
                     io::createParentFolder(o->sceneOut);

@@ -184,6 +184,18 @@ std::string turntableFolderName(const TurntableOptions& o, const TurntableModel&
            num(o.fps) + "fps_" + num(model.seconds) + "s_" + std::to_string(o.spp) + "spp_up" + model.up + "_" + hash;
 }
 
+int turntableFrames(const TurntableOptions& o, const TurntableModel& model) { return std::max(1, int(std::lround(model.seconds * o.fps))); }
+
+std::string turntableRoundingWarning(const TurntableOptions& o, const TurntableModel& model) {
+    const double exact = model.seconds * o.fps;
+    const int frames = turntableFrames(o, model);
+    if (std::fabs(exact - frames) < 1e-6 * std::max(1.0, exact)) return "";
+    return "a turn of " + formatNumber(model.seconds) + " s" + (model.clipSeconds > 0 && model.seconds == model.clipSeconds ? " (the clip's length)" : "") +
+           " at " + formatNumber(o.fps) + " fps is " + formatNumber(std::round(exact * 1000) / 1000) + " frames: it takes " +
+           std::to_string(frames) + " (" + formatNumber(std::round(frames / o.fps * 10000) / 10000) +
+           " s); give --seconds or --fps for a whole number of frames";
+}
+
 std::string turntableScene(const TurntableOptions& o) { return turntableScene(o, readTurntableModel(o)); }
 
 std::string turntableScene(const TurntableOptions& o, const TurntableModel& model) {
@@ -216,7 +228,7 @@ std::string turntableScene(const TurntableOptions& o, const TurntableModel& mode
     const double distance = 1.06 * radius / std::sin(std::min(halfV, halfH));
     const double elevation = glm::radians(12.0);
     const glm::dvec3 camera = centre + distance * glm::dvec3(0, std::sin(elevation), -std::cos(elevation));
-    const int frames = std::max(1, int(std::lround(model.seconds * o.fps)));
+    const int frames = turntableFrames(o, model);
 
     // Three-point rig, in units of the model's size so the lighting looks the same at any scale
     auto around = [&](double azimuth, double up2, double dist) {

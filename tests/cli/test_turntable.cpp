@@ -114,6 +114,24 @@ TEST(Turntable, TheCommandSaysWhichAxisItChose) {
     EXPECT_NE(r.err.find("wrote " + dir.file("p.gif") + ": 1 frame from frame 1 at 4 fps (0.25 s)\n"), std::string::npos) << r.err;
 }
 
+TEST(Turntable, ATurnOfAFractionOfAFrameIsRoundedWithAWarning) {
+    scene::TurntableOptions t;
+    t.fps = 7;
+    scene::TurntableModel m;
+    m.seconds = m.clipSeconds = 4.2;  // 29.4 frames
+    EXPECT_EQ(scene::turntableFrames(t, m), 29);
+    EXPECT_EQ(scene::turntableRoundingWarning(t, m),
+              "a turn of 4.2 s (the clip's length) at 7 fps is 29.4 frames: it takes 29 (4.1429 s); give --seconds or --fps for a whole number of frames");
+    m.clipSeconds = 0;
+    m.seconds = 4;
+    t.fps = 30;
+    EXPECT_EQ(scene::turntableFrames(t, m), 120);
+    EXPECT_EQ(scene::turntableRoundingWarning(t, m), "");
+    m.seconds = 0.01;  // less than a frame: one
+    EXPECT_EQ(scene::turntableFrames(t, m), 1);
+    EXPECT_EQ(scene::turntableRoundingWarning(t, m), "a turn of 0.01 s at 30 fps is 0.3 frames: it takes 1 (0.0333 s); give --seconds or --fps for a whole number of frames");
+}
+
 TEST(Turntable, NegativeAxesAreTakenAsValues) {
     TempFolder dir("turntable-negative");
     const std::string model = pyramid(dir, "-y");

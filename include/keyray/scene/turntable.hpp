@@ -62,6 +62,11 @@ TurntableModel readTurntableModel(const TurntableOptions& options);
 /// the tessellation, the scene generator's version, and the HDR map's path, size and modification time), e.g. "teapot_64x36_8fps_1s_1spp_upz_3fa9c2d1".
 std::string turntableFolderName(const TurntableOptions& options, const TurntableModel& model);
 
+/// The frames of one turn: the turn's seconds times the fps, rounded to a whole number (at least 1).
+int turntableFrames(const TurntableOptions& options, const TurntableModel& model);
+/// A warning when the turn is not a whole number of frames (it is then rounded: the turn, and a clip that
+/// plays across it, take that many frames' time instead), else empty.
+std::string turntableRoundingWarning(const TurntableOptions& options, const TurntableModel& model);
 /// The turntable scene as YAML (format 1) for \p model (read with readTurntableModel).
 std::string turntableScene(const TurntableOptions& options, const TurntableModel& model);
 
