@@ -9,6 +9,7 @@
 #include <keyray/scene/channels.hpp>
 #include <keyray/scene/degenerate.hpp>
 #include <keyray/scene/loader.hpp>
+#include <keyray/scene/snapshot.hpp>
 #include <keyray/io/plot.hpp>
 
 #include <cmath>
@@ -93,6 +94,17 @@ void printSummary(const scene::SceneDesc& scene, const std::vector<scene::NamedC
     };
     list("objects", scene.objects);
     list("lights", scene.lights);
+    // Emissive objects light the scene too (next-event estimation samples them as lights): named apart,
+    // as they are at the first frame
+    struct Named {
+        std::string name;
+    };
+    std::vector<Named> emitters;
+    const scene::FrameSnapshot first = scene::evaluate(scene, r.firstFrame);
+    for (std::size_t i = 0; i < scene.objects.size() && i < first.objects.size(); ++i)
+        if (first.objects[i].visible && !scene.objects[i].shape.isEmpty() && glm::dot(scene::emission(first.objects[i].material), glm::dvec3(1)) > 0)
+            emitters.push_back({scene.objects[i].name});
+    if (!emitters.empty()) list("emitters", emitters);
     list("materials", scene.materials);
     std::vector<std::string> animated;
     for (const auto& c : channels)
