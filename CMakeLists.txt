@@ -205,7 +205,7 @@ if(KEYRAY_BUILD_TESTS)
   gtest_discover_tests(test_render DISCOVERY_TIMEOUT 60)
 
   # Golden images: one test per case folder, rendered and compared by keyray itself
-  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky obj_materials pbr_textured
+  foreach(case materials lights interpolations hierarchy exr orbit path pbr uv_orientation envmap sky sun_angle obj_materials pbr_textured
       motion_transform motion_camera dof motion_deform skinned morph)
     add_test(NAME golden.${case}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/render/golden.sh $<TARGET_FILE:keyray> ${case} ${PROJECT_BINARY_DIR}/golden)

@@ -132,6 +132,10 @@ LightSet::LightSet(const scene::FrameSnapshot& frame, const RenderScene& scene, 
     }
     if (hasEnvironment_) lights_.push_back(Entry{environment_, -1});
     if (sun_) lights_.push_back(Entry{*sun_, -1});
+    // Directional lights with an angle: also seen by the rays that leave the scene inside their discs
+    for (const Entry& e : lights_)
+        if (const auto* directional = std::get_if<lights::Directional::Emitter>(&e.emitter); directional && directional->disc.cone > 0)
+            discs_.push_back(directional->disc);
     // How lights are chosen: `auto` samples them all while there are few
     sampler_ = sampler != scene::LightSamplerKind::Auto ? sampler
                : lights_.size() <= kSampleAllLimit    ? scene::LightSamplerKind::All
@@ -255,7 +259,11 @@ float LightSet::selection(const glm::vec3& p, const glm::vec3& selectNormal, std
     return 1;
 }
 
-glm::vec3 LightSet::environment(const glm::vec3& d) const { return environment_.radiance(d); }
+glm::vec3 LightSet::environment(const glm::vec3& d) const {
+    glm::vec3 l = environment_.radiance(d);
+    for (const lights::DistantDisc& disc : discs_) l += disc.emitted(d);
+    return l;
+}
 
 glm::vec3 LightSet::background(const glm::vec3& d) const {
     if (const auto* map = std::get_if<environments::Map::State>(&environment_.environment); map && !map->backgroundIsMap)
@@ -268,7 +276,23 @@ float LightSet::pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) c
     return environment_.pdf(direction, n, infiniteSelection()) + (sun_ ? sun_->pdf(direction, infiniteSelection()) : 0);
 }
 
+float LightSet::pdfDistant(const glm::vec3& direction) const {
+    float pdf = 0;
+    for (const lights::DistantDisc& disc : discs_) pdf += disc.pdf(direction, infiniteSelection());
+    return pdf;
+}
+
 glm::vec3 LightSet::environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const {
+    glm::vec3 l = environmentAloneWeighted(direction, bsdfPdf, n, weight);
+    if (discs_.empty()) return l;
+    // Each disc weighted against its own density: the environment's weight goes into its radiance
+    l *= weight;
+    weight = 1;
+    for (const lights::DistantDisc& disc : discs_) l += disc.emitted(direction) * powerHeuristic(bsdfPdf, disc.pdf(direction, infiniteSelection()));
+    return l;
+}
+
+glm::vec3 LightSet::environmentAloneWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const {
     weight = 1;
     if (!hasEnvironment_) return environment_.radiance(direction);  // nothing to weigh against
     if (!std::holds_alternative<environments::Sky::State>(environment_.environment)) {
@@ -386,7 +410,7 @@ glm::vec3 LightSet::EnvironmentEmitter::sampledRadiance(const glm::vec3& d) cons
 }
 
 bool LightSet::SunEmitter::sample(const glm::vec3& /*p*/, const glm::vec3& /*n*/, glm::vec2 u, float select, LightSample& out) const {
-    out.wi = glm::normalize(Frame(glm::vec3(direction)).toWorld(uniformCone(u, cone)));
+    out.wi = lights::distantConeDirection(direction, cone, u);
     out.distance = kInfinity;
     // A direction the cone's float rounding puts just outside it, or below the horizon, brings nothing
     out.radiance = contains(out.wi) && out.wi.y >= 0 ? radiance : glm::vec3(0);

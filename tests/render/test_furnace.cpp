@@ -162,6 +162,57 @@ TEST(Furnace, DiffusePlaneUnderSizedPointAndSpotLightsWithMis) {
     }
 }
 
+TEST(Furnace, DiffusePlaneUnderADirectionalDiscWithMisAsUnderTheDeltaLight) {
+    // A sun with an angle is a disc of radiance E / (pi sin^2 a), light-sampled and found by the BSDF
+    // rays that leave the scene, weighted by MIS; wholly above the plane it lights it as the delta sun
+    // of the same E does: albedo / pi * E cos(theta)
+    const glm::dvec3 travel = glm::normalize(glm::dvec3(0.4, -1, 0.3));
+    const double exact = 0.5 / M_PI * 3 * -travel.y;
+    for (const double angle : {0.0, 5.0, 40.0}) {
+        SCOPED_TRACE("angle " + std::to_string(angle));
+        SceneDesc s = planeUnder(0.5);
+        s.render.spp = 64;
+        lights::Directional sun;
+        sun.direction = scene::Vec3Channel(travel);
+        sun.intensity = scene::ScalarChannel(3.0);
+        sun.angle = scene::ScalarChannel(angle);
+        s.lights.push_back(scene::LightDesc{"sun", sun});
+        const glm::dvec3 mean = meanOver(renderOnce(s), 8, 8, 24, 24);
+        EXPECT_NEAR(mean.r / exact, 1.0, angle == 0 ? 1e-5 : 2e-3);
+    }
+}
+
+TEST(Furnace, DirectionalDiscIsHiddenFromTheCameraAndSeenInAMirror) {
+    // As Cycles' sun (lights are hidden from camera rays by default): looking straight at the disc the
+    // camera sees the environment; a mirror facing the camera, the sun behind it, shows the disc's
+    // radiance E / (pi sin^2 a) over the environment (Schlick with F0 = 1 reflects all of both)
+    const double a = 5 * M_PI / 180, radiance = 2 / (M_PI * std::sin(a) * std::sin(a));
+    for (const bool mirror : {false, true}) {
+        SCOPED_TRACE(mirror ? "mirror" : "direct");
+        SceneDesc s = baseScene();
+        s.render.spp = 4;
+        s.environment.kind = constantEnvironment(glm::dvec3(0.25));
+        lights::Directional sun;
+        sun.direction = scene::Vec3Channel(glm::dvec3(0, 0, mirror ? 1 : -1));  // from behind the camera, or towards it
+        sun.intensity = scene::ScalarChannel(2.0);
+        sun.angle = scene::ScalarChannel(10.0);
+        s.lights.push_back(scene::LightDesc{"sun", sun});
+        if (mirror) {
+            scene::ObjectDesc plane;
+            plane.shape.kind = shapes::Plane{};
+            plane.rotation = scene::Vec3Channel(glm::dvec3(-90, 0, 0));  // facing the camera
+            materials::Metal chrome;
+            chrome.color = scene::ColorChannel(glm::dvec3(1));
+            chrome.roughness = scene::ScalarChannel(0.0);
+            plane.material.kind = chrome;
+            s.objects.push_back(plane);
+        }
+        // The disc is 10 degrees across, the view 30: the centre 5 x 5 pixels lie inside it
+        const glm::dvec3 centre = meanOver(renderOnce(s), 14, 14, 18, 18);
+        EXPECT_NEAR(centre.r, mirror ? radiance + 0.25 : 0.25, mirror ? 1e-5 * radiance : 1e-6);
+    }
+}
+
 TEST(Furnace, SphereAreaLightWithMis) {
     SceneDesc s = planeUnder(0.5);
     lights::Sphere sphere;

@@ -97,10 +97,11 @@ scene::LightDesc spotLight(glm::dvec3 position, glm::dvec3 direction, double ang
     return {"spot", light};
 }
 
-scene::LightDesc directionalLight(glm::dvec3 direction, double irradiance) {
+scene::LightDesc directionalLight(glm::dvec3 direction, double irradiance, double angleDegrees = 0) {
     lights::Directional light;
     light.direction = scene::Vec3Channel(direction);
     light.intensity = scene::ScalarChannel(irradiance);
+    light.angle = scene::ScalarChannel(angleDegrees);
     return {"directional", light};
 }
 
@@ -867,6 +868,7 @@ enum class LightHistogram {
     Cone,         ///< directions about the sphere's centre, theta cells of equal solid angle inside the cone
     Surface,      ///< the traced hit on the emitter's surface
     Environment,  ///< directions about the shading normal
+    Disc,         ///< directions about a directional light's disc, theta cells of equal solid angle inside it
 };
 
 struct LightCase {
@@ -875,6 +877,8 @@ struct LightCase {
     glm::vec3 p, n;             // the shading point and its normal
     LightHistogram histogram;
     int side = 0;               // surface histograms: cells per patch side
+    glm::dvec3 discTowards{0};  // disc histograms: towards the disc's centre, and its angular radius
+    double discRadius = 0;
 };
 
 std::vector<LightCase> lightCases() {
@@ -918,6 +922,11 @@ std::vector<LightCase> lightCases() {
              return s;
          },
          origin, glm::normalize(glm::vec3(0.3f, 0.8f, -0.5f)), LightHistogram::Environment},
+        // A sun with an angle (Blender's default, 0.526 degrees: a cone whose 1 - cos is 1e-5) and a wide one
+        {"directional_angle_sun", [] { return sceneWith({directionalLight({-0.3, -1, 0.4}, 2, 0.526)}); }, origin, up, LightHistogram::Disc, 0,
+         glm::normalize(glm::dvec3(0.3, 1, -0.4)), 0.263 * kPiD / 180},
+        {"directional_angle_wide", [] { return sceneWith({directionalLight({0.5, -1, 0.2}, 2, 12)}); }, origin, up, LightHistogram::Disc, 0,
+         glm::normalize(glm::dvec3(-0.5, 1, -0.2)), 6 * kPiD / 180},
     };
 }
 
@@ -940,7 +949,8 @@ TEST_P(SamplingLight, SampledPdfEqualsPdfOfTheTracedHit) {
     const LightSet& lights = world.lights();
     ASSERT_EQ(lights.size(), 1u);
     std::unique_ptr<SurfaceHistogram> shape;
-    if (c.histogram != LightHistogram::Environment) shape = std::make_unique<SurfaceHistogram>(world.scene(), world.emitter(), c.p, 1);
+    const bool infinite = c.histogram == LightHistogram::Environment || c.histogram == LightHistogram::Disc;
+    if (!infinite) shape = std::make_unique<SurfaceHistogram>(world.scene(), world.emitter(), c.p, 1);
     constexpr int kSamples = 20000;
     Rng rng(seedOf(c.name), 1, 0, 0);
     int sampled = 0, missed = 0, grazing = 0;
@@ -955,10 +965,15 @@ TEST_P(SamplingLight, SampledPdfEqualsPdfOfTheTracedHit) {
         ASSERT_GT(s.pdf, 0);
         SurfaceHit hit;
         const bool found = world.scene().intersect(c.p, s.wi, kFar, hit);
-        if (c.histogram == LightHistogram::Environment) {
+        if (infinite) {
             EXPECT_FALSE(found);
             EXPECT_TRUE(std::isinf(s.distance));
-            worst = std::max(worst, relativeError(s.pdf, lights.pdfEnvironment(s.wi, c.n)));
+            const bool disc = c.histogram == LightHistogram::Disc;
+            // A disc's samples lie in its cone
+            if (disc) {
+                EXPECT_GE(glm::dot(glm::normalize(glm::dvec3(s.wi)), c.discTowards), std::cos(c.discRadius)) << "a sample outside the disc";
+            }
+            worst = std::max(worst, relativeError(s.pdf, disc ? lights.pdfDistant(s.wi) : lights.pdfEnvironment(s.wi, c.n)));
             continue;
         }
         // Near-tangent rays may miss by float error alone
@@ -1024,6 +1039,9 @@ TEST_P(SamplingLight, Chi2SampledDirectionsMatchPdf) {
                 if (!scene.intersect(c.p, glm::vec3(w), kFar, hit) || !lights.isEmitter(hit.instance)) return 0.0;
                 return double(lights.pdfHit(c.p, glm::vec3(0), hit));
             };
+        } else if (c.histogram == LightHistogram::Disc) {
+            directions = std::make_unique<DirectionHistogram>(Basis(c.discTowards), coneEdges(c.discRadius, 10, 4), uniformEdges(0, 2 * kPiD, 20));
+            density = [&](const glm::dvec3& w) { return double(lights.pdfDistant(glm::vec3(w))); };
         } else {
             directions = std::make_unique<DirectionHistogram>(
                 Basis(glm::dvec3(c.n)), withLowerHemisphere(uniformEdges(0, 0.5 * kPiD, 10), 10), uniformEdges(0, 2 * kPiD, 40));
@@ -1302,16 +1320,51 @@ TEST(SamplingLights, SizedPointLightNearIsTheSphereAcrossTheHorizon) {
     EXPECT_NEAR(s.pdf * 2 * kPiD * (1 - std::sqrt(1 - radius * radius / d2)), 1, 1e-4);
 }
 
-TEST(SamplingLights, GlossyPlateUnderSizedLightsLightAndBsdfSamplingAgree) {
-    // Light reflected by a glossy plate towards wo from a sized point and a sized spot (the plate at the
-    // origin, facing up, not in the scene): light sampling alone, BSDF sampling alone (rays that hit the
-    // light), and the two weighted by the power heuristic as the integrator weights them, estimate one
-    // integral. A BSDF-sampled ray that hits the light must see the radiance and density that light
-    // sampling uses, or the three disagree
+/// Light reflected by a glossy plate (at the origin, facing up, not in the scene) towards wo from light 0
+/// of \p lights, estimated by light sampling alone, by BSDF sampling alone, and by the two weighted by
+/// the power heuristic as the integrator weights them: the three estimate one integral. \p bsdfRay(wi,
+/// bsdfPdf, alone, weighted) gives what a BSDF-sampled ray along wi brings (red channel), alone and
+/// weighted against light sampling: a ray must see the radiance and density that light sampling uses, or
+/// the three disagree. Expects the three to agree within four standard errors of the differences.
+void expectLightAndBsdfSamplingAgreeOnAGlossyPlate(const LightSet& lights, const glm::vec3& wo, std::uint64_t seed,
+                                                   const std::function<void(const glm::vec3&, float, double&, double&)>& bsdfRay) {
     const Bsdf plate(material(MaterialType::Metal, glm::dvec3(0.9), 0.3));
-    const glm::vec3 p(0), n(0, 1, 0), wo = glm::normalize(glm::vec3(-0.5f, 0.7f, -0.1f));
+    const glm::vec3 p(0), n(0, 1, 0);
     const Frame frame(n);
     const glm::vec3 woLocal = frame.toLocal(wo);
+    constexpr int kSamples = 100000;
+    Rng rng(seed, 0, 0, 0);
+    double lightOnly = 0, bsdfOnly = 0, mis = 0, lightOnly2 = 0, bsdfOnly2 = 0, mis2 = 0;
+    for (int i = 0; i < kSamples; ++i) {
+        double l = 0, b = 0, m = 0;
+        LightSample ls;
+        if (lights.sample(0, 1, p, n, rng.uniform2(), ls) && glm::dot(ls.wi, n) > 0) {
+            const glm::vec3 wiLocal = frame.toLocal(ls.wi);
+            const double f = plate.eval(woLocal, wiLocal).x * ls.radiance.x;
+            l = f / ls.pdf;
+            m += l * powerHeuristic(ls.pdf, plate.pdf(woLocal, wiLocal));
+        }
+        BsdfSample bs;
+        const glm::vec2 u = rng.uniform2();
+        if (plate.sample(woLocal, u, rng.uniform(), bs)) {
+            double alone = 0, weighted = 0;
+            bsdfRay(frame.toWorld(bs.wi), bs.pdf, alone, weighted);
+            b = bs.weight.x * alone;
+            m += bs.weight.x * weighted;
+        }
+        lightOnly += l, bsdfOnly += b, mis += m;
+        lightOnly2 += l * l, bsdfOnly2 += b * b, mis2 += m * m;
+    }
+    const auto mean = [&](double sum) { return sum / kSamples; };
+    const auto error = [&](double sum, double sum2) { return std::sqrt((sum2 / kSamples - mean(sum) * mean(sum)) / kSamples); };
+    ASSERT_GT(mean(mis), 0.01) << "the plate reflects next to nothing of the light: not a test";
+    EXPECT_NEAR(mean(lightOnly), mean(mis), 4 * std::hypot(error(lightOnly, lightOnly2), error(mis, mis2)));
+    EXPECT_NEAR(mean(bsdfOnly), mean(mis), 4 * std::hypot(error(bsdfOnly, bsdfOnly2), error(mis, mis2)));
+}
+
+TEST(SamplingLights, GlossyPlateUnderSizedLightsLightAndBsdfSamplingAgree) {
+    // From a sized point and a sized spot, whose spheres BSDF rays hit
+    const glm::vec3 wo = glm::normalize(glm::vec3(-0.5f, 0.7f, -0.1f));
     for (const bool spot : {false, true}) {
         SCOPED_TRACE(spot ? "spot" : "point");
         // Near the mirror direction of wo; the spot points at p, and as seen from p its cone's soft edge
@@ -1320,37 +1373,103 @@ TEST(SamplingLights, GlossyPlateUnderSizedLightsLightAndBsdfSamplingAgree) {
         const LightWorld world(sceneWith({spot ? spotLight(centre, -centre, 10, 0.5, 20, 0.25) : pointLight(centre, 20, 0.25)}));
         const LightSet& lights = world.lights();
         ASSERT_EQ(lights.size(), 1u);
-        constexpr int kSamples = 100000;
-        Rng rng(spot ? 21 : 22, 0, 0, 0);
-        double lightOnly = 0, bsdfOnly = 0, mis = 0, lightOnly2 = 0, bsdfOnly2 = 0, mis2 = 0;
-        for (int i = 0; i < kSamples; ++i) {
-            double l = 0, b = 0, m = 0;
-            LightSample ls;
-            if (lights.sample(0, 1, p, n, rng.uniform2(), ls) && glm::dot(ls.wi, n) > 0) {
-                const glm::vec3 wiLocal = frame.toLocal(ls.wi);
-                const double f = plate.eval(woLocal, wiLocal).x * ls.radiance.x;
-                l = f / ls.pdf;
-                m += l * powerHeuristic(ls.pdf, plate.pdf(woLocal, wiLocal));
-            }
-            BsdfSample bs;
-            const glm::vec2 u = rng.uniform2();
-            if (plate.sample(woLocal, u, rng.uniform(), bs)) {
-                SurfaceHit hit;
-                const glm::vec3 wi = frame.toWorld(bs.wi);
-                if (world.scene().intersect(p, wi, kFar, hit) && lights.isEmitter(hit.instance)) {
-                    b = bs.weight.x * lights.emitted(hit, wi).x;
-                    m += b * powerHeuristic(bs.pdf, lights.pdfHit(p, glm::vec3(0), hit));
-                }
-            }
-            lightOnly += l, bsdfOnly += b, mis += m;
-            lightOnly2 += l * l, bsdfOnly2 += b * b, mis2 += m * m;
-        }
-        const auto mean = [&](double sum) { return sum / kSamples; };
-        const auto error = [&](double sum, double sum2) { return std::sqrt((sum2 / kSamples - mean(sum) * mean(sum)) / kSamples); };
-        ASSERT_GT(mean(mis), 0.01) << "the plate reflects next to nothing of the light: not a test";
-        // Four standard errors of the difference
-        EXPECT_NEAR(mean(lightOnly), mean(mis), 4 * std::hypot(error(lightOnly, lightOnly2), error(mis, mis2)));
-        EXPECT_NEAR(mean(bsdfOnly), mean(mis), 4 * std::hypot(error(bsdfOnly, bsdfOnly2), error(mis, mis2)));
+        expectLightAndBsdfSamplingAgreeOnAGlossyPlate(lights, wo, spot ? 21 : 22, [&](const glm::vec3& wi, float bsdfPdf, double& alone, double& weighted) {
+            SurfaceHit hit;
+            if (!world.scene().intersect(glm::vec3(0), wi, kFar, hit) || !lights.isEmitter(hit.instance)) return;
+            alone = lights.emitted(hit, wi).x;
+            weighted = alone * powerHeuristic(bsdfPdf, lights.pdfHit(glm::vec3(0), glm::vec3(0), hit));
+        });
+    }
+}
+
+// --- Directional lights with an angle ---
+
+/// A channel keyed 0 at frame 1 and \p atFrame2 at frame 2 (of the default frame rate).
+scene::ScalarChannel keyedFromZero(double atFrame2) {
+    const scene::RenderSettings settings;
+    std::vector<anim::Key<double>> keys(2);
+    keys[0].time = settings.timeOfFrame(1);
+    keys[1].time = settings.timeOfFrame(2);
+    keys[1].value = atFrame2;
+    return scene::ScalarChannel(keys, {});
+}
+
+TEST(SamplingLights, GlossyPlateUnderADirectionalDiscLightAndBsdfSamplingAgree) {
+    // From a directional light with an angle, whose disc the BSDF rays that leave the scene find: seen
+    // through LightSet::environment and weighted by LightSet::environmentWeighted, as the integrator
+    // does, beside a constant environment (weighted by its own density)
+    const glm::vec3 wo = glm::normalize(glm::vec3(-0.5f, 0.7f, -0.1f)), n(0, 1, 0);
+    for (const double angle : {3.0, 12.0}) {
+        SCOPED_TRACE("angle " + std::to_string(angle));
+        scene::SceneDesc s = sceneWith({directionalLight(-glm::dvec3(0.55, 0.75, 0.15), 2, angle)});
+        setConstantEnvironment(s, glm::dvec3(0.05));
+        const LightWorld world(s);
+        const LightSet& lights = world.lights();
+        ASSERT_EQ(lights.size(), 2u);  // the disc, then the environment
+        expectLightAndBsdfSamplingAgreeOnAGlossyPlate(lights, wo, 23, [&](const glm::vec3& wi, float bsdfPdf, double& alone, double& weighted) {
+            // Light 0 only: what the environment brings is taken off
+            float weight = 1;
+            const glm::vec3 environment(0.05f);
+            alone = double(lights.environment(wi).x - environment.x);
+            weighted = double(lights.environmentWeighted(wi, bsdfPdf, n, weight).x * weight) -
+                       double(environment.x * powerHeuristic(bsdfPdf, lights.pdfEnvironment(wi, n)));
+        });
+    }
+}
+
+TEST(SamplingLights, DirectionalDiscLightsAFacingSurfaceAsTheDeltaLight) {
+    // A disc of angular radius a and radiance E / (pi sin^2 a) gives irradiance E cos(theta) on a
+    // surface that sees it whole above its horizon, theta from the normal to its centre: the delta
+    // light's. Sampled uniformly in its cone, density 1 / (2 pi (1 - cos a))
+    const glm::dvec3 towards = glm::normalize(glm::dvec3(0.4, 1, -0.3));
+    const glm::vec3 p(0), n = glm::normalize(glm::vec3(0.2f, 1, 0.1f));
+    const double exact = 2 * glm::dot(towards, glm::dvec3(n));
+    for (const double angle : {0.526, 5.0, 30.0}) {
+        SCOPED_TRACE("angle " + std::to_string(angle));
+        const LightWorld world(sceneWith({directionalLight(-towards, 2, angle)}));
+        const double a = angle / 2 * kPiD / 180;
+        LightSample s;
+        ASSERT_TRUE(world.lights().sample(0, 1, p, n, {0.3f, 0.7f}, s));
+        EXPECT_FALSE(s.delta);
+        EXPECT_NEAR(s.radiance.x * kPiD * std::sin(a) * std::sin(a) / 2, 1, 1e-5);
+        EXPECT_NEAR(s.pdf * 2 * kPiD * (1 - std::cos(a)), 1, 1e-4);
+        double error = 0;
+        const double estimate = lightSampledIrradiance(world.lights(), 0, p, n, 20000, 7, &error);
+        EXPECT_NEAR(estimate / exact, 1, std::max(1e-4, 4 * error / exact));
+    }
+}
+
+TEST(SamplingLights, AngleZeroIsTheDeltaLightAndAnAnimatedAngleSwitches) {
+    // Angle 0 (the default), and angles below 0.01 degrees, are the delta light: the same sample to the bit
+    const glm::vec3 p(0.1f, 0, 0.2f), n(0, 1, 0);
+    const glm::dvec3 direction(0.3, -1, 0.2);
+    const LightWorld plain(sceneWith({directionalLight(direction, 2)}));
+    for (const double angle : {0.0, 0.009}) {
+        const LightWorld zero(sceneWith({directionalLight(direction, 2, angle)}));
+        LightSample a, b;
+        ASSERT_TRUE(plain.lights().sample(0, 1, p, n, {0.3f, 0.6f}, a));
+        ASSERT_TRUE(zero.lights().sample(0, 1, p, n, {0.3f, 0.6f}, b));
+        EXPECT_TRUE(b.delta);
+        EXPECT_EQ(a.radiance, b.radiance);
+        EXPECT_EQ(a.wi, b.wi);
+        EXPECT_EQ(a.pdf, b.pdf);
+        EXPECT_EQ(zero.lights().environment(-glm::vec3(glm::normalize(direction))), glm::vec3(0)) << "a delta light is never seen";
+    }
+    // An angle keyed from 0 at frame 1 to 4 degrees at frame 2: the delta light, then a disc that rays
+    // leaving the scene towards it see
+    lights::Directional keyed;
+    keyed.direction = scene::Vec3Channel(direction);
+    keyed.intensity = scene::ScalarChannel(2.0);
+    keyed.angle = keyedFromZero(4);
+    for (const double time : {1.0, 2.0}) {
+        SCOPED_TRACE("frame " + std::to_string(time));
+        const LightWorld world(sceneWith({{"keyed", keyed}}), scene::LightSamplerKind::Auto, time);
+        LightSample s;
+        ASSERT_TRUE(world.lights().sample(0, 1, p, n, {0.3f, 0.6f}, s));
+        EXPECT_EQ(s.delta, time == 1.0);
+        const glm::vec3 seen = world.lights().environment(-glm::vec3(glm::normalize(direction)));
+        EXPECT_EQ(seen.x > 0, time == 2.0);
+        EXPECT_EQ(world.lights().pdfDistant(-glm::vec3(glm::normalize(direction))) > 0, time == 2.0);
     }
 }
 
@@ -1376,12 +1495,7 @@ TEST(SamplingLights, RadiusZeroIsTheDeltaLightAndAnAnimatedRadiusSwitches) {
     lights::Point keyed;
     keyed.position = scene::Vec3Channel(glm::dvec3(0, 2, 0));
     keyed.intensity = scene::ScalarChannel(20.0);
-    const scene::RenderSettings settings;
-    std::vector<anim::Key<double>> keys(2);
-    keys[0].time = settings.timeOfFrame(1);
-    keys[1].time = settings.timeOfFrame(2);
-    keys[1].value = 0.3;
-    keyed.radius = scene::ScalarChannel(keys, {});
+    keyed.radius = keyedFromZero(0.3);
     for (const double time : {1.0, 2.0}) {
         SCOPED_TRACE("frame " + std::to_string(time));
         const LightWorld world(sceneWith({{"keyed", keyed}}), scene::LightSamplerKind::Auto, time);

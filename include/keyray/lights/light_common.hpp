@@ -94,6 +94,52 @@ struct SphereEmitter {
     }
 };
 
+/// A unit direction uniform in the cone about \p axis with 1 - cos(half-angle) = \p cone: how a distant
+/// disc (a sky's sun, a directional light with an angle) is light-sampled, density 1 / (2 pi cone).
+inline glm::vec3 distantConeDirection(const glm::dvec3& axis, float cone, glm::vec2 u) {
+    return glm::normalize(Frame(glm::vec3(axis)).toWorld(uniformCone(u, cone)));
+}
+
+/// A disc infinitely far away (a directional light with an angle): uniform radiance over the cone of
+/// directions within its angular radius of `direction`, sampled uniformly in that cone. Never hit by a
+/// ray as a surface: the light set adds it to the rays that leave the scene inside its cone.
+struct DistantDisc {
+    glm::dvec3 direction{0, 1, 0};  ///< unit, towards the disc's centre
+    glm::vec3 radiance{0};
+    double cosRadius = 1;  ///< of the angular radius
+    float cone = 0;        ///< 1 - cosRadius, computed without cancellation; 0: no disc
+
+    /// Whether unit \p d (a float direction, normalised again in double so that its length's rounding,
+    /// 1e-7, does not move the rim of a cone whose 1 - cos is as small) points into the disc.
+    bool contains(const glm::vec3& d) const { return glm::dot(glm::normalize(glm::dvec3(d)), direction) >= cosRadius; }
+    /// Solid-angle density of sample() choosing \p d, selection \p select included.
+    float pdf(const glm::vec3& d, float select) const { return contains(d) ? select / (2 * kPi * cone) : 0; }
+    /// What a ray leaving the scene along \p d receives from the disc.
+    glm::vec3 emitted(const glm::vec3& d) const { return contains(d) ? radiance : glm::vec3(0); }
+    bool sample(glm::vec2 u, float select, LightSample& out) const {
+        out.wi = distantConeDirection(direction, cone, u);
+        out.distance = kInfinity;
+        out.radiance = radiance;
+        out.pdf = select / (2 * kPi * cone);
+        out.delta = false;
+        // A direction the cone's float rounding puts just outside it brings nothing, as a ray along it would
+        return contains(out.wi);
+    }
+};
+
+/// Half-angles (radians) below this are the delta light: float directions cannot resolve a smaller
+/// disc (0.01 degrees across).
+constexpr double kMinDiscRadius = 0.005 * pi<double> / 180;
+
+/// The disc a directional light of irradiance \p irradiance (on a surface facing it) is with angular
+/// radius \p radius: radiance irradiance / (pi sin^2 radius), since a cone of half-angle a lights a
+/// surface facing its axis with pi sin^2 a times its radiance. No disc (cone 0) below kMinDiscRadius.
+inline DistantDisc distantDisc(const glm::dvec3& towards, const glm::dvec3& irradiance, double radius) {
+    if (!(radius >= kMinDiscRadius)) return {};
+    const double s = std::sin(radius), h = std::sin(radius / 2);
+    return DistantDisc{towards, glm::vec3(irradiance / (pi<double> * s * s)), std::cos(radius), float(2 * h * h)};
+}
+
 /// A point-like light kind that can have a size (point, spot: `radius`) says so with `bool sized() const`:
 /// true when its radius is above 0 at some time. Such a light is then rendered as a shape too (its
 /// kUnitShape through worldFromUnit), hidden at the frames where its radius is 0.

@@ -105,7 +105,8 @@ public:
     /// Solid-angle density (selection included) with which sample() from p (whose pick() got
     /// \p selectNormal) would choose the hit point.
     float pdfHit(const glm::vec3& p, const glm::vec3& selectNormal, const SurfaceHit& hit) const;
-    /// Environment radiance arriving along -direction... i.e. seen looking along direction.
+    /// Environment radiance arriving along -direction... i.e. seen looking along direction; with the
+    /// discs of directional lights with an angle (seen by every ray but the camera's, as in Cycles).
     glm::vec3 environment(const glm::vec3& direction) const;
     /// What a camera ray that leaves the scene sees: the environment, or the colour a map environment
     /// puts behind the scene instead (`background`).
@@ -115,9 +116,12 @@ public:
     float pdfEnvironment(const glm::vec3& direction, const glm::vec3& n) const;
     /// What a BSDF-sampled ray (density \p bsdfPdf, from a point with normal n) that leaves the scene
     /// brings, weighted against light sampling by the power heuristic: the radiance, and in \p weight
-    /// its weight; or, for a sky, whose sun and sky are sampled apart, each part weighted against its own
-    /// density (and \p weight 1).
+    /// its weight; or, for a sky, whose sun and sky are sampled apart, and where directional lights have
+    /// discs, each part weighted against its own density (and \p weight 1).
     glm::vec3 environmentWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const;
+    /// Density (selection included) with which the directional lights with an angle sample direction,
+    /// summed over them (each is sampled and weighted on its own; their discs rarely overlap).
+    float pdfDistant(const glm::vec3& direction) const;
     /// True when the instance emits (an area light or an emissive object).
     bool isEmitter(unsigned instance) const { return emitterOf_[instance] >= 0; }
 
@@ -176,6 +180,8 @@ private:
         int instance = -1;
     };
 
+    /// environmentWeighted() without the directional lights' discs.
+    glm::vec3 environmentAloneWeighted(const glm::vec3& direction, float bsdfPdf, const glm::vec3& n, float& weight) const;
     /// The probability of choosing an infinite light (environment, sun, directional): the same for all.
     float infiniteSelection() const;
     /// The tree's view of light \p e: its bounds, or nullopt for an infinite light.
@@ -187,6 +193,7 @@ private:
     EnvironmentEmitter environment_;
     std::unique_ptr<EnvironmentMap> skyTable_;  ///< a sky's radiance tabulated for this frame, for sampling
     std::optional<SunEmitter> sun_;             ///< a sky's sun, when it shows
+    std::vector<lights::DistantDisc> discs_;    ///< the discs of directional lights with an angle
     bool hasEnvironment_ = false;
     scene::LightSamplerKind sampler_ = scene::LightSamplerKind::All;
     LightTree tree_;
