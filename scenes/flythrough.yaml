@@ -27,6 +27,7 @@ environment:
 lights:
   - name: sun
     type: directional
+    angle: 0.526  # Blender's default sun angle: the real sun's disc, in the towers' reflections and the penumbrae
     direction: {interpolation: ease, keys: [[1, [0.4, -1, 0.6]], [120, [0.9, -0.25, 0.3]]]}
     color: {interpolation: ease, keys: [[1, [1, 0.95, 0.85]], [120, [1, 0.55, 0.25]]]}
     intensity: {interpolation: ease, keys: [[1, 2.5], [120, 1.2]]}
