@@ -1439,6 +1439,31 @@ TEST(SamplingLights, DirectionalDiscLightsAFacingSurfaceAsTheDeltaLight) {
     }
 }
 
+TEST(SamplingLights, ADirectionalDiscIsChosenBesideTheTreeAndItsDensityCarriesTheChoice) {
+    // With more lights than kSampleAllLimit the disc is an infinite light: chosen beside the tree (or
+    // uniformly), and the density that weighs a BSDF ray leaving the scene towards it carries the same
+    // selection probability as its light sample
+    std::vector<scene::LightDesc> many;
+    for (int i = 0; i < 9; ++i) many.push_back(pointLight({i, 5, 0}, 1 + i));
+    many.push_back(directionalLight({0.2, -1, 0.3}, 2, 3));
+    for (const auto sampler : {scene::LightSamplerKind::Tree, scene::LightSamplerKind::Uniform}) {
+        SCOPED_TRACE(sampler == scene::LightSamplerKind::Tree ? "tree" : "uniform");
+        const LightWorld world(sceneWith(many), sampler);
+        const LightSet& lights = world.lights();
+        ASSERT_EQ(lights.size(), 10u);
+        ASSERT_FALSE(lights.sampleAll());
+        const glm::vec3 p(0.5f, 0, 0.5f), n(0, 1, 0);
+        const std::size_t disc = 9;  // delta and directional lights come first, in the scene's order
+        const float select = lights.selection(p, n, disc);
+        EXPECT_FLOAT_EQ(select, sampler == scene::LightSamplerKind::Tree ? 0.5f : 0.1f);
+        LightSample s;
+        ASSERT_TRUE(lights.sample(disc, select, p, n, {0.4f, 0.2f}, s));
+        EXPECT_FALSE(s.delta);
+        EXPECT_FLOAT_EQ(lights.pdfDistant(s.wi), s.pdf);
+        EXPECT_NEAR(s.pdf * 2 * kPiD * (1 - std::cos(1.5 * kPiD / 180)), select, 1e-4 * select);
+    }
+}
+
 TEST(SamplingLights, AngleZeroIsTheDeltaLightAndAnAnimatedAngleSwitches) {
     // Angle 0 (the default), and angles below 0.01 degrees, are the delta light: the same sample to the bit
     const glm::vec3 p(0.1f, 0, 0.2f), n(0, 1, 0);
