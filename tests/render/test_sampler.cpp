@@ -12,6 +12,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <tuple>
 #include <vector>
 
 namespace keyray::render {
@@ -130,7 +131,16 @@ float referenceZSobol(int spp, int width, int height, std::uint64_t seed, std::u
     if (odd) index |= (morton & 1u) ^ (splitMix64Finalize((morton >> 1) ^ salt) & 1u);
     const std::uint64_t hash = mix64(mix64(seed ^ mix64(frameKey ^ 0x5a0b01u)) ^ std::uint64_t(dimension));
     const std::uint32_t seed32 = component == 0 ? std::uint32_t(hash) : std::uint32_t(hash >> 32);
-    return sobol::toUnit(sobol::owenScramble(sobol::value(std::uint32_t(index), component), seed32));
+    // Sobol dimension 1 from its matrix column by column, every index bit (the Pascal matrix mod 2)
+    std::uint32_t v = 0;
+    if (component == 0) {
+        v = sobol::reverseBits32(std::uint32_t(index));
+    } else {
+        std::uint32_t column = 0x80000000u;
+        for (int bit = 0; bit < 64; ++bit, column ^= column >> 1)
+            if ((index >> bit) & 1u) v ^= column;
+    }
+    return sobol::toUnit(sobol::owenScramble(v, seed32));
 }
 
 TEST(Sampler, ZSobolIsPbrtsSamplerWhateverTheOrderOfPixelsSamplesAndDimensions) {
@@ -138,21 +148,23 @@ TEST(Sampler, ZSobolIsPbrtsSamplerWhateverTheOrderOfPixelsSamplesAndDimensions) 
     // another pixel, past the dimensions it keeps (light dimensions far beyond), with odd and even
     // powers of two, it draws the numbers of the plain algorithm
     std::mt19937 random(11);
-    for (int spp : {1, 2, 8, 16, 100, 1024}) {
-        Sampler sampler(SamplerKind::ZSobol, spp, 320, 180, 7, 2048);
+    // 4096 x 4096 at 2^20 spp: a 44-bit index, whose high bits still move dimension 1
+    for (const auto& [spp, width, height] : {std::tuple{1, 320, 180}, std::tuple{2, 320, 180}, std::tuple{8, 320, 180}, std::tuple{16, 320, 180},
+                                              std::tuple{100, 320, 180}, std::tuple{1024, 320, 180}, std::tuple{1 << 20, 4096, 4096}}) {
+        Sampler sampler(SamplerKind::ZSobol, spp, width, height, 7, 2048);
         for (int trial = 0; trial < 400; ++trial) {
-            const int x = int(random() % 320), y = int(random() % 180), sample = int(random() % std::uint32_t(spp));
+            const int x = int(random() % std::uint32_t(width)), y = int(random() % std::uint32_t(height)), sample = int(random() % std::uint32_t(spp));
             sampler.startPixelSample(x, y, sample);
             for (int draw = 0; draw < 6; ++draw) {
                 const int choice = int(random() % 4);
                 const int d = choice == 0 ? int(random() % 64) : choice == 1 ? 126 + int(random() % 6) : choice == 2 ? (1 << 24) + 2 * int(random() % 100) : dims::kPixel;
                 sampler.seek(d);
                 if (random() % 2) {
-                    ASSERT_EQ(sampler.get1D(), referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
+                    ASSERT_EQ(sampler.get1D(), referenceZSobol(spp, width, height, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
                 } else {
                     const glm::vec2 v = sampler.get2D();
-                    ASSERT_EQ(v.x, referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
-                    ASSERT_EQ(v.y, referenceZSobol(spp, 320, 180, 7, 2048, x, y, sample, d, 1)) << spp << " " << x << " " << y << " " << d;
+                    ASSERT_EQ(v.x, referenceZSobol(spp, width, height, 7, 2048, x, y, sample, d, 0)) << spp << " " << x << " " << y << " " << d;
+                    ASSERT_EQ(v.y, referenceZSobol(spp, width, height, 7, 2048, x, y, sample, d, 1)) << spp << " " << x << " " << y << " " << d;
                 }
             }
         }

@@ -71,12 +71,13 @@ constexpr std::uint32_t reverseBits32(std::uint32_t v) {
 }
 
 /// Sobol dimension 1's generator matrix (primitive polynomial x + 1): column i is column i - 1 xor
-/// itself shifted right by one, starting at the top bit (the Pascal matrix mod 2).
+/// itself shifted right by one, starting at the top bit (the Pascal matrix mod 2), for indices of up to
+/// 64 bits (32 output bits: every column has its top bit set, so no index bit may be dropped).
 struct SecondDimension {
-    std::uint32_t columns[32] = {};
+    std::uint32_t columns[64] = {};
     constexpr SecondDimension() {
         std::uint32_t v = 0x80000000u;
-        for (int i = 0; i < 32; ++i) {
+        for (int i = 0; i < 64; ++i) {
             columns[i] = v;
             v ^= v >> 1;
         }
@@ -88,9 +89,9 @@ inline constexpr SecondDimension kSecondDimension{};
 /// columns 8k..8k+7 that byte value b selects (the bit loop over a 24-bit Morton index was a fifth of a
 /// simple frame's time).
 struct SecondDimensionBytes {
-    std::uint32_t table[4][256] = {};
+    std::uint32_t table[8][256] = {};
     constexpr SecondDimensionBytes() {
-        for (int k = 0; k < 4; ++k)
+        for (int k = 0; k < 8; ++k)
             for (int b = 0; b < 256; ++b) {
                 std::uint32_t v = 0;
                 for (int i = 0; i < 8; ++i)
@@ -103,26 +104,30 @@ inline constexpr SecondDimensionBytes kSecondDimensionBytes{};
 
 /// The same table with every entry's bits reversed (a xor of reversed columns is the reversed xor).
 struct ReversedSecondDimensionBytes {
-    std::uint32_t table[4][256] = {};
+    std::uint32_t table[8][256] = {};
     constexpr ReversedSecondDimensionBytes() {
-        for (int k = 0; k < 4; ++k)
+        for (int k = 0; k < 8; ++k)
             for (int b = 0; b < 256; ++b) table[k][b] = reverseBits32(kSecondDimensionBytes.table[k][b]);
     }
 };
 inline constexpr ReversedSecondDimensionBytes kReversedSecondDimensionBytes{};
 
-/// The unscrambled 32-bit Sobol value of point \p index in dimension 0 or 1.
-constexpr std::uint32_t value(std::uint32_t index, int dimension) {
-    if (dimension == 0) return reverseBits32(index);
-    const auto& t = kSecondDimensionBytes.table;
-    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][index >> 24];
+/// The xor of the table entries that the bytes of \p index select (the high four only when set).
+constexpr std::uint32_t byTable(const std::uint32_t (&t)[8][256], std::uint64_t index) {
+    std::uint32_t v = t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][(index >> 24) & 0xffu];
+    if (index >> 32) v ^= t[4][(index >> 32) & 0xffu] ^ t[5][(index >> 40) & 0xffu] ^ t[6][(index >> 48) & 0xffu] ^ t[7][index >> 56];
+    return v;
+}
+
+/// The unscrambled 32-bit Sobol value of point \p index in dimension 0 or 1. Dimension 0 is the
+/// reversed index: its bits past the 32nd would land below 2^-32.
+constexpr std::uint32_t value(std::uint64_t index, int dimension) {
+    return dimension == 0 ? reverseBits32(std::uint32_t(index)) : byTable(kSecondDimensionBytes.table, index);
 }
 /// reverseBits32(value(index, dimension)), without reversing twice: dimension 0's value is the
 /// reversed index.
-constexpr std::uint32_t reversedValue(std::uint32_t index, int dimension) {
-    if (dimension == 0) return index;
-    const auto& t = kReversedSecondDimensionBytes.table;
-    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^ t[3][index >> 24];
+constexpr std::uint32_t reversedValue(std::uint64_t index, int dimension) {
+    return dimension == 0 ? std::uint32_t(index) : byTable(kReversedSecondDimensionBytes.table, index);
 }
 
 /// owenScramble of a value given bit-reversed (the scramble works on the reversed bits).
@@ -139,11 +144,11 @@ constexpr std::uint32_t owenScrambleReversed(std::uint32_t v, std::uint32_t seed
 constexpr std::uint32_t owenScramble(std::uint32_t v, std::uint32_t seed) { return owenScrambleReversed(reverseBits32(v), seed); }
 
 /// owenScramble(value(index, dimension), seed), the Sobol value scrambled.
-constexpr std::uint32_t scrambledValue(std::uint32_t index, int dimension, std::uint32_t seed) {
+constexpr std::uint32_t scrambledValue(std::uint64_t index, int dimension, std::uint32_t seed) {
     return owenScrambleReversed(reversedValue(index, dimension), seed);
 }
-static_assert(scrambledValue(0x9e3779b9u, 0, 0x2545f491u) == owenScramble(value(0x9e3779b9u, 0), 0x2545f491u) &&
-                  scrambledValue(0x9e3779b9u, 1, 0x2545f491u) == owenScramble(value(0x9e3779b9u, 1), 0x2545f491u),
+static_assert(scrambledValue(0x9e3779b97f4a7c15ull, 0, 0x2545f491u) == owenScramble(value(0x9e3779b97f4a7c15ull, 0), 0x2545f491u) &&
+                  scrambledValue(0x9e3779b97f4a7c15ull, 1, 0x2545f491u) == owenScramble(value(0x9e3779b97f4a7c15ull, 1), 0x2545f491u),
               "the scramble of reversed values is the scramble of the values");
 
 /// A 32-bit value as a float of [0, 1).
@@ -208,14 +213,14 @@ public:
     float get1D() {
         if (kind_ == scene::SamplerKind::Independent) return rng_.uniform();
         std::uint64_t hash;
-        const std::uint32_t index = sampleIndex(hash);
+        const std::uint64_t index = sampleIndex(hash);
         ++dimension_;
         return sobol::toUnit(sobol::scrambledValue(index, 0, std::uint32_t(hash)));
     }
     glm::vec2 get2D() {
         if (kind_ == scene::SamplerKind::Independent) return rng_.uniform2();
         std::uint64_t hash;
-        const std::uint32_t index = sampleIndex(hash);
+        const std::uint64_t index = sampleIndex(hash);
         dimension_ += 2;
         return {sobol::toUnit(sobol::scrambledValue(index, 0, std::uint32_t(hash))), sobol::toUnit(sobol::scrambledValue(index, 1, std::uint32_t(hash >> 32)))};
     }
@@ -250,7 +255,7 @@ private:
     /// out once per pixel and dimension (the first kCachedDimensions), and a sample permutes only its
     /// own few digits (the hashes were most of the sampler's time). \p scramble is set to the
     /// dimension's scrambling hash.
-    std::uint32_t sampleIndex(std::uint64_t& scramble) {
+    std::uint64_t sampleIndex(std::uint64_t& scramble) {
         const std::uint64_t dimensionSalt = 0x55555555ull * std::uint64_t(std::uint32_t(dimension_));
         const int oddPower = log2Spp_ & 1;
         // Digit i sits at bit 2i - oddPower; those at or above log2Spp_ are the pixel's
@@ -260,7 +265,7 @@ private:
             const std::uint64_t bit = std::uint64_t(1) << (dimension_ & 63);
             std::uint64_t& word = cached_[dimension_ >> 6];
             if (!(word & bit)) {
-                pixelIndex_[dimension_] = std::uint32_t(permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt));
+                pixelIndex_[dimension_] = permutedDigits(firstPixelDigit, base4Digits_, dimensionSalt);
                 scramble_[dimension_] = mix64(scrambleSeed_ ^ std::uint64_t(dimension_));
                 word |= bit;
             }
@@ -272,9 +277,7 @@ private:
         }
         index |= permutedDigits(oddPower, firstPixelDigit, dimensionSalt);
         if (oddPower) index |= (mortonIndex_ & 1u) ^ (splitMix64Finalize((mortonIndex_ >> 1) ^ dimensionSalt) & 1u);
-        // The generator matrices are upper triangular: index bits past the 32nd change a value only
-        // below 2^-32, so the low 32 bits give the same float (frames of 2^50 samples fit the 64 bits)
-        return std::uint32_t(index);
+        return index;  // all 64 bits (frames of 2^64 samples)
     }
     /// The Morton index's base-4 digits [first, end), each permuted by the hash of the digits above it.
     std::uint64_t permutedDigits(int first, int end, std::uint64_t dimensionSalt) const {
@@ -306,7 +309,7 @@ private:
     Rng rng_{0, 0, 0, 0};
     glm::vec2 rotation_{0};
     std::uint64_t cached_[2] = {0, 0};  ///< which dimensions' pixel digits pixelIndex_ holds
-    std::uint32_t pixelIndex_[kCachedDimensions];
+    std::uint64_t pixelIndex_[kCachedDimensions];
     std::uint64_t scramble_[kCachedDimensions];
 };
 
