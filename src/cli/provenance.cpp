@@ -52,7 +52,23 @@ std::string describe(const std::string& field, const std::string& value) {
     if (field == "noise") return "with " + value + " noise";
     if (field == "embree_isa") return value == "auto" ? "with Embree's default ISA" : "with Embree ISA " + value;
     if (field == "scene") return "from another version of the scene or its model files";
+    if (field == "textures") return "without textures";
+    if (field == "view") return "with view " + value;
+    if (field == "denoise") return "denoised (" + value + ")";
+    if (field == "shutter") return "with shutter " + value;
+    if (field == "sampling") return "with sampling " + value;
     return field + " " + value;
+}
+
+/// The fields makeProvenance writes only away from their defaults: a frame without one was made with
+/// the default, which is how such a frame is described.
+std::string madeWithTheDefault(const std::string& field) {
+    if (field == "textures") return "with textures";
+    if (field == "view") return "with the standard view";
+    if (field == "denoise") return "not denoised";
+    if (field == "shutter") return "with the scene's shutter";
+    if (field == "sampling") return "with the scene's sampling settings";
+    return "";
 }
 
 }  // namespace
@@ -137,12 +153,19 @@ Provenance parseProvenance(const std::string& text) {
 
 std::string provenanceDifference(const Provenance& wanted, const Provenance& recorded) {
     std::string reasons;
+    const auto add = [&](const std::string& reason) { reasons += (reasons.empty() ? "" : ", ") + reason; };
     for (const auto& [field, value] : wanted) {
-        std::string reason;
-        if (!has(recorded, field)) reason = "made without recording " + field;
-        else if (find(recorded, field) != value || value == "unsaved") reason = describe(field, find(recorded, field));
-        if (!reason.empty()) reasons += (reasons.empty() ? "" : ", ") + reason;
+        if (!has(recorded, field)) {
+            const std::string byDefault = madeWithTheDefault(field);
+            add(byDefault.empty() ? "made without recording " + field : byDefault);
+        } else if (find(recorded, field) != value || value == "unsaved") {
+            add(describe(field, find(recorded, field)));
+        }
     }
+    // A setting away from its default then, at its default now (a clamped or denoised preview must not
+    // pass for the master)
+    for (const auto& [field, value] : recorded)
+        if (!has(wanted, field) && !madeWithTheDefault(field).empty()) add(describe(field, value));
     return reasons;
 }
 

@@ -186,6 +186,25 @@ TEST(FarmRender, CheckTellsMissingStaleAndUpToDateAndRendersNothing) {
                             ": up to date\nto render: no frames; up to date: 2 of 2\nnothing to do (exit 3)\n");
 }
 
+TEST(FarmRender, AFrameMadeAwayFromTheDefaultsIsStaleAtTheDefaults) {
+    // A clamped, denoised or transformed preview must not pass for the master rendered at the defaults,
+    // nor the master for the preview
+    TempFolder dir("farm-defaults");
+    const std::string scene = dir.write("s.yaml", kScene), pattern = dir.file("f_#.png");
+    ASSERT_EQ(runCli({"render", scene, "-o", pattern, "--frames", "1", "--clamp-indirect", "10", "--quiet"}).code, 0);
+    ASSERT_EQ(runCli({"render", scene, "-o", pattern, "--frames", "2", "--view", "filmic", "--denoise", "--quiet"}).code, 0);
+    ASSERT_EQ(runCli({"render", scene, "-o", pattern, "--frames", "3", "--quiet"}).code, 0);
+    const auto check = runCli({"render", scene, "-o", pattern, "--frames", "1-3", "--check"});
+    EXPECT_EQ(check.code, 0) << check.err;
+    const std::string expected = "task: frames 1-3\n"
+                                 "frame 1: " + dir.file("f_1.png") + ": stale (with sampling clamp_indirect=10)\n"
+                                 "frame 2: " + dir.file("f_2.png") + ": stale (with view filmic, look none, exposure 0, denoised (nlm))\n"
+                                 "frame 3: " + dir.file("f_3.png") + ": up to date\n";
+    EXPECT_EQ(check.out.substr(0, expected.size()), expected) << check.out;
+    const auto clamped = runCli({"render", scene, "-o", pattern, "--frames", "3", "--clamp-indirect", "10", "--check"});
+    EXPECT_NE(clamped.out.find("frame 3: " + dir.file("f_3.png") + ": stale (with the scene's sampling settings)\n"), std::string::npos) << clamped.out;
+}
+
 TEST(FarmRender, SummaryLogAndProgressStyles) {
     TempFolder dir("farm-log");
     const std::string scene = dir.write("s.yaml", kScene), pattern = dir.file("f_#.png"), log = dir.file("log.json");
