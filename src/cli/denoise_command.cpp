@@ -1,6 +1,7 @@
 // keyray denoise: denoises an EXR sequence rendered with --aovs, each frame with its neighbours in time.
 
 #include "commands.hpp"
+#include "provenance.hpp"
 
 #include <keyray/cli/app.hpp>
 #include <keyray/core/error.hpp>
@@ -12,6 +13,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <map>
@@ -100,17 +102,54 @@ OIIO::ImageBuf denoisedExr(const StoredFrame& frame, const std::vector<glm::vec3
     return image;
 }
 
+/// The frame number a file's provenance records (keyray writes frame=N), or 0.
+int recordedFrame(const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) return 0;
+    for (const auto& [field, value] : parseProvenance(in->spec().get_string_attribute(kProvenanceAttribute)))
+        if (field == "frame") return std::atoi(value.c_str());
+    return 0;
+}
+
+/// Every frame's size, read from the headers before anything is written: a sequence of mixed sizes is
+/// refused whole, naming the first file that differs.
+void checkSizes(const std::map<int, std::string>& frames) {
+    int width = -1, height = -1;
+    std::string first;
+    for (const auto& [frame, path] : frames) {
+        auto in = OIIO::ImageInput::open(path);
+        if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot be read as an image: " + OIIO::geterror());
+        const OIIO::ImageSpec& spec = in->spec();
+        if (width < 0) {
+            width = spec.width;
+            height = spec.height;
+            first = path;
+        } else if (spec.width != width || spec.height != height) {
+            throw Error(ErrorKind::Data, path + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", but " + first + " is " +
+                                             std::to_string(width) + "x" + std::to_string(height) + " (the frames of a sequence are denoised together: one size)");
+        }
+    }
+}
+
 int runDenoise(const DenoiseOptions& o, std::ostream& out, std::ostream& err) {
     const std::unique_ptr<render::Denoiser> denoiser = render::makeDenoiser(o.backend);
     // One file, or a sequence (a '#' pattern or a folder)
     const bool single = !io::isSequence(o.input);
-    const std::map<int, std::string> frames = single ? std::map<int, std::string>{{0, o.input}} : io::listSequence(o.input);
-    if (frames.empty()) throw Error(ErrorKind::MissingInput, o.input + ": no frames found");
     if (single && !fs::is_regular_file(o.input)) throw Error(ErrorKind::MissingInput, o.input + ": no such file");
-    const std::string pattern = single ? o.output : io::normalisePattern(o.output);
+    // One file is the frame its provenance names (0 without), written to a pattern as that frame
+    const std::map<int, std::string> frames = single ? std::map<int, std::string>{{recordedFrame(o.input), o.input}} : io::listSequence(o.input);
+    if (frames.empty()) throw Error(ErrorKind::MissingInput, o.input + ": no frames found");
+    checkSizes(frames);
+    const bool toPattern = !single || io::isSequence(o.output);
+    const std::string pattern = toPattern ? io::normalisePattern(o.output) : o.output;
     const std::string ext = lowerExtension(pattern);
     if (ext != ".png" && ext != ".exr") throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
     const ViewSettings view = viewSettings(scene::RenderSettings{}, o.view, o.look, o.exposure);
+    if (ext == ".exr")
+        for (const auto& [option, given] : {std::pair<std::string, bool>{"--view " + o.view, !o.view.empty()},
+                                            {"--look " + o.look, !o.look.empty()},
+                                            {"--exposure " + formatNumber(o.exposure), !std::isnan(o.exposure)}})
+            if (given) err << "keyray: warning: " << option << " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)\n";
     if (o.stats) out << "frame,frames_used,denoise_ms\n";
     // The frames in the window, read once each as the window slides
     std::map<int, StoredFrame> cache;
@@ -129,7 +168,7 @@ int runDenoise(const DenoiseOptions& o, std::ostream& out, std::ostream& err) {
         const std::vector<glm::vec3> denoised = denoiser->denoise(window, center);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const StoredFrame& stored = cache.at(frame);
-        const std::string target = single ? pattern : io::framePath(pattern, frame);
+        const std::string target = toPattern ? io::framePath(pattern, frame) : pattern;
         if (ext == ".png") {
             io::writeImageAtomically(io::displayImage(io::rgbImage(denoised, stored.buffers.width, stored.buffers.height), view), target,
                                      OIIO::TypeDesc::UINT8);

@@ -231,7 +231,7 @@ TEST(DenoiseCommand, ExrStaysSceneLinearWhateverTheView) {
     const OIIO::ImageBuf standard = readImage(dir.file("p_1.png"));
     const cli::testing::Result again = runCli({"render", scene, "--frames", "1", "-o", dir.file("p_#.png"), "--view", "filmic"});
     ASSERT_EQ(again.code, 0);
-    EXPECT_NE(again.err.find("frame 1: made without recording view; rendering again"), std::string::npos) << again.err;
+    EXPECT_NE(again.err.find("frame 1: with the standard view; rendering again"), std::string::npos) << again.err;
     EXPECT_GT(OIIO::ImageBufAlgo::compare(readImage(dir.file("p_1.png")), standard, 0.01f, 0.01f).nfail, 100u);
 }
 
@@ -255,6 +255,31 @@ TEST(DenoiseCommand, DenoisesAnExrSequenceWithItsNeighbours) {
     EXPECT_EQ(bad.code, 65);
     EXPECT_EQ(bad.err, dir.file("plain_1.exr") +
                            ": no Z channel (denoise reads EXR frames rendered with --aovs, which add depth, normal, albedo and variance)\n");
+}
+
+TEST(DenoiseCommand, OneFileIsTheFrameItsProvenanceNames) {
+    TempFolder dir("single");
+    const std::string scene = dir.write("s.yaml", kScene);
+    ASSERT_EQ(runCli({"render", scene, "--frames", "2", "-o", dir.file("f_####.exr"), "--aovs", "--quiet"}).code, 0);
+    const cli::testing::Result run = runCli({"denoise", dir.file("f_0002.exr"), "-o", dir.file("d_####.exr")});
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_EQ(run.err, "denoised frame 2 (1 frame): " + dir.file("d_0002.exr") + "\n");
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir.file("d_0002.exr")));
+    // To a plain name: that name
+    ASSERT_EQ(runCli({"denoise", dir.file("f_0002.exr"), "-o", dir.file("one.exr"), "--quiet"}).code, 0);
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir.file("one.exr")));
+}
+
+TEST(DenoiseCommand, ASequenceOfMixedSizesIsRefusedBeforeAnythingIsWritten) {
+    TempFolder dir("mixed");
+    const std::string scene = dir.write("s.yaml", kScene);
+    ASSERT_EQ(runCli({"render", scene, "--frames", "1", "-o", dir.file("in/f_#.exr"), "--aovs", "--quiet"}).code, 0);
+    ASSERT_EQ(runCli({"render", scene, "--frames", "2", "--resolution", "24x16", "-o", dir.file("in/f_#.exr"), "--aovs", "--quiet"}).code, 0);
+    const cli::testing::Result run = runCli({"denoise", dir.file("in/f_#.exr"), "-o", dir.file("out/d_#.exr")});
+    EXPECT_EQ(run.code, 65);
+    EXPECT_EQ(run.err, dir.file("in/f_2.exr") + ": 24x16, but " + dir.file("in/f_1.exr") +
+                           " is 48x32 (the frames of a sequence are denoised together: one size)\n");
+    EXPECT_FALSE(std::filesystem::exists(dir.file("out/d_1.exr")));
 }
 
 }  // namespace
