@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -258,6 +259,9 @@ std::vector<std::string> optionWarnings(const scene::SceneDesc& scene, const Ren
     if (minSpp > spp)
         warnings.push_back((o.minSpp > 0 ? "--min-spp " : "render.min_spp ") + std::to_string(minSpp) + " is more than the " + std::to_string(spp) +
                            " spp: every pixel takes " + std::to_string(spp) + " samples");
+    if ((o.denoise || scene.render.denoise) && spp < 2)
+        warnings.push_back(std::string(o.denoise ? "--denoise" : "render.denoise") +
+                           " with 1 sample per pixel changes nothing: the denoiser weighs pixels by their variance, which one sample does not give (use 2 or more)");
     return warnings;
 }
 
@@ -303,13 +307,23 @@ Command addRender(CLI::App& app) {
     c->add_option("--resolution", o->resolution, "WIDTHxHEIGHT (default: the scene's)");
     c->add_option("--scale", o->scale, "Scale the resolution, e.g. 0.5")->check(CLI::Range(0.01, 16.0));
     c->add_option("--threads", o->threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
-    c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(atLeastZero());
+    // A whole number of render.seed's range: CLI11 saturated a larger one to 2^63 - 1 without a word
+    const CLI::Validator seedRange(
+        [](std::string& text) {
+            errno = 0;
+            char* end = nullptr;
+            const long long value = std::strtoll(text.c_str(), &end, 10);
+            const bool whole = end != text.c_str() && *end == '\0' && errno != ERANGE && value >= 0;
+            return whole ? std::string() : "expected a whole number from 0 to 9223372036854775807, got " + text;
+        },
+        "INT");
+    c->add_option("--seed", o->seed, "Random seed (default: the scene's)")->check(seedRange);
     CLI::Option* overwrite =
         c->add_flag("--overwrite", o->overwrite, "Render every frame, also those whose file is up to date (default: skip them, resuming)");
     c->add_flag("--skip-existing", o->skipExisting, "Skip every frame whose file exists, without checking what made it")->excludes(overwrite);
     c->add_flag("--quiet", o->quiet, "Print errors only");
     c->add_flag("--stats", o->stats, "Print timings and ray counts per frame and in total");
-    c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N) and albedo channels");
+    c->add_flag("--aovs", o->aovs, "EXR only: add depth (Z), normal (N), albedo, variance and motion-vector channels (what keyray denoise needs)");
     c->add_flag("--fixed-noise", o->fixedNoise, "Use the same noise pattern for every frame (A/B tests)");
     c->add_option("--shutter", o->shutter, "Motion blur: shutter length in frames, centred (0.5), placed (0.5:start, 0.5:end) or OPEN,CLOSE (-0.25,0.25); 0: off (default: the scene's render.shutter)");
     c->add_flag("--no-textures", o->noTextures, "Ignore image textures and vertex colours: materials keep their factors (timings)");

@@ -41,7 +41,12 @@ glm::vec3 Film::meanVariance(int x, int y) const {
 
 std::vector<OIIO::TypeDesc> Film::exrChannelFormats(bool aovs, bool denoised) {
     std::vector<OIIO::TypeDesc> formats((aovs ? kAovChannels : 4) + (denoised ? 3 : 0), OIIO::TypeDesc::HALF);
-    if (aovs) formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
+    if (aovs) {
+        formats[4] = OIIO::TypeDesc::FLOAT;  // depth needs more than half's 65504 and 11 bits
+        // The variance of a dim pixel's mean is far below half's smallest normal (6e-5): as half it
+        // flushed to zero, and `keyray denoise` then differed from `render --denoise`
+        for (int c = 13; c < 16; ++c) formats[std::size_t(c)] = OIIO::TypeDesc::FLOAT;
+    }
     return formats;
 }
 
