@@ -140,6 +140,19 @@ int runDenoise(const DenoiseOptions& o, std::ostream& out, std::ostream& err) {
     const std::map<int, std::string> frames = single ? std::map<int, std::string>{{recordedFrame(o.input), o.input}} : io::listSequence(o.input);
     if (frames.empty()) throw Error(ErrorKind::MissingInput, o.input + ": no frames found");
     checkSizes(frames);
+    // A gap in the sequence: its neighbours' windows lack it, which is worth a word
+    if (o.window > 0 && !frames.empty()) {
+        std::vector<int> missing;
+        for (int f = frames.begin()->first; f < frames.rbegin()->first && missing.size() < 9; ++f)
+            if (!frames.count(f)) missing.push_back(f);
+        if (!missing.empty()) {
+            std::string list;
+            for (std::size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
+            if (missing.size() > 8) list += ", ...";
+            err << "keyray: warning: " << (missing.size() == 1 ? "frame " : "frames ") << list << (missing.size() == 1 ? " is" : " are")
+                << " missing from the sequence: the frames beside " << (missing.size() == 1 ? "it" : "them") << " are denoised without " << (missing.size() == 1 ? "it" : "them") << "\n";
+        }
+    }
     const bool toPattern = !single || io::isSequence(o.output);
     const std::string pattern = toPattern ? io::normalisePattern(o.output) : o.output;
     const std::string ext = lowerExtension(pattern);

@@ -256,7 +256,11 @@ std::vector<std::string> optionWarnings(const scene::SceneDesc& scene, const Ren
                            " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
     const int spp = o.spp > 0 ? o.spp : scene.render.spp;
     const int minSpp = o.minSpp > 0 ? o.minSpp : scene.render.minSpp;
-    if (minSpp > spp)
+    const double threshold = o.noiseThreshold >= 0 ? o.noiseThreshold : scene.render.noiseThreshold;
+    if (minSpp > 0 && !(threshold > 0))
+        warnings.push_back((o.minSpp > 0 ? "--min-spp " : "render.min_spp ") + std::to_string(minSpp) +
+                           " changes nothing without a noise threshold (adaptive sampling is off: every pixel takes " + std::to_string(spp) + " samples)");
+    else if (minSpp > spp)
         warnings.push_back((o.minSpp > 0 ? "--min-spp " : "render.min_spp ") + std::to_string(minSpp) + " is more than the " + std::to_string(spp) +
                            " spp: every pixel takes " + std::to_string(spp) + " samples");
     if ((o.denoise || scene.render.denoise) && spp < 2)
@@ -335,8 +339,15 @@ Command addRender(CLI::App& app) {
     c->add_option("--min-spp", o->minSpp, "Adaptive sampling: samples every pixel takes first (default: the scene's; 0: automatic)")->check(CLI::Range(0, 1 << 20));
     c->add_option("--clamp-indirect", o->clampIndirect, "Clamp each sample's indirect light to this (biased; 0: off; default: the scene's)")
         ->check(atLeastZero());
+    const CLI::Validator roughness(
+        [](std::string& text) {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            return end != text.c_str() && value >= 0 && value <= 1 ? std::string() : "expected a roughness from 0 to 1 (0: off), got " + text;
+        },
+        "0..1");
     c->add_option("--filter-glossy", o->filterGlossy, "Roughen glossy lobes after a non-specular bounce to at least this roughness (biased; 0: off)")
-        ->check(atLeastZero());
+        ->check(roughness);
     c->add_option("--max-memory", o->maxMemoryGiB, "Refuse a frame whose film and images need more than this many GiB (default: the machine's memory)")
         ->check(aboveZero());
     c->add_option("--max-time", o->maxTimeHours,

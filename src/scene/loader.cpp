@@ -182,11 +182,15 @@ void readRender(Loader& L, const Node* node, const std::string& sceneStem) {
         if (!(r.noiseThreshold >= 0 && r.noiseThreshold < 1)) L.fail(*n, map.path("noise_threshold"), "expected a threshold in [0, 1) (0: off), got " + n->text);
     }
     if (const Node* n = map.get("min_spp")) r.minSpp = int(integerIn(L, *n, map.path("min_spp"), 0, kMaxSpp));
-    for (const auto& [key, value] : {std::pair<const char*, double*>{"clamp_indirect", &r.clampIndirect}, {"filter_glossy", &r.filterGlossy}})
-        if (const Node* n = map.get(key)) {
-            *value = number(L, *n, map.path(key));
-            if (!(*value >= 0)) L.fail(*n, map.path(key), std::string("expected a number of at least 0 (0: off), got ") + n->text);
-        }
+    if (const Node* n = map.get("clamp_indirect")) {
+        r.clampIndirect = number(L, *n, map.path("clamp_indirect"));
+        if (!(r.clampIndirect >= 0)) L.fail(*n, map.path("clamp_indirect"), "expected a number of at least 0 (0: off), got " + n->text);
+    }
+    // A roughness: the materials clamp theirs to [0, 1], so more would be 1 without a word
+    if (const Node* n = map.get("filter_glossy")) {
+        r.filterGlossy = number(L, *n, map.path("filter_glossy"));
+        if (!(r.filterGlossy >= 0 && r.filterGlossy <= 1)) L.fail(*n, map.path("filter_glossy"), "expected a roughness from 0 to 1 (0: off), got " + n->text);
+    }
     map.finish();
 }
 

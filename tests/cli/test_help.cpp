@@ -74,7 +74,7 @@ TEST(Help, OptionTextsSayWhatTheCommandDoes) {
     // A number's range as it is, not CLI11's DBL_MAX
     const Result negative = runCli({"render", "s.yaml", "--filter-glossy", "-0.5"});
     EXPECT_EQ(negative.code, kExitUsage);
-    EXPECT_EQ(negative.err, "keyray: --filter-glossy: expected a number of 0 or more, got -0.5\nRun 'keyray render --help' for usage.\n");
+    EXPECT_EQ(negative.err, "keyray: --filter-glossy: expected a roughness from 0 to 1 (0: off), got -0.5\nRun 'keyray render --help' for usage.\n");
 }
 
 TEST(Help, UnknownTopicIsAUsageErrorListingTheTopics) {

@@ -270,6 +270,17 @@ TEST(DenoiseCommand, OneFileIsTheFrameItsProvenanceNames) {
     EXPECT_TRUE(std::filesystem::is_regular_file(dir.file("one.exr")));
 }
 
+TEST(DenoiseCommand, AGapInTheSequenceIsNamed) {
+    TempFolder dir("gap");
+    const std::string scene = dir.write("s.yaml", kScene);
+    ASSERT_EQ(runCli({"render", scene, "--frames", "1,3", "-o", dir.file("f_#.exr"), "--aovs", "--quiet"}).code, 0);
+    const cli::testing::Result run = runCli({"denoise", dir.file("f_#.exr"), "-o", dir.file("d_#.exr"), "--quiet"});
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_EQ(run.err, "keyray: warning: frame 2 is missing from the sequence: the frames beside it are denoised without it\n");
+    // Each frame alone needs no neighbours: no word
+    EXPECT_EQ(runCli({"denoise", dir.file("f_#.exr"), "-o", dir.file("e_#.exr"), "--window", "0", "--quiet"}).err, "");
+}
+
 TEST(DenoiseCommand, ASequenceOfMixedSizesIsRefusedBeforeAnythingIsWritten) {
     TempFolder dir("mixed");
     const std::string scene = dir.write("s.yaml", kScene);

@@ -1,0 +1,2 @@
+keyray: 1
+render: {filter_glossy: 2}
