@@ -182,6 +182,9 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
             // Denormals cost time and change nothing visible; every thread flushes them alike
             _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
             _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+            // One sampler a packet lane, made once: each keeps its pixel's Sobol digits (about 2 KB)
+            // until startPixelSample moves it to another pixel, so there is nothing to copy per packet
+            Sampler samplers[8] = {pixelSampler, pixelSampler, pixelSampler, pixelSampler, pixelSampler, pixelSampler, pixelSampler, pixelSampler};
             for (std::size_t tile = range.begin(); tile != range.end(); ++tile) {
                 // Between tiles: a stop request (SIGINT, SIGTERM) leaves the remaining tiles out
                 if (stopped || (stop && stop())) {
@@ -203,8 +206,6 @@ Film Renderer::render(double frameNumber, FrameStats& stats, const TileProgress&
                             any |= valid[k];
                         }
                         if (!any) continue;
-                        Sampler samplers[8] = {pixelSampler, pixelSampler, pixelSampler, pixelSampler,
-                                               pixelSampler, pixelSampler, pixelSampler, pixelSampler};
                         for (int s = passBegin; s < passEnd; ++s) {
                             glm::vec3 origins[8], directions[8];
                             int traced[8];
