@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <functional>
 #include <iosfwd>
@@ -114,6 +115,9 @@ ViewSettings viewSettings(const scene::RenderSettings& scene, const std::string&
 /// Adds the --view, --look and --exposure options of 8-bit output to \p command (their defaults the
 /// scene's with \p fromScene, else the scene format's own: denoise has no scene).
 void addViewOptions(CLI::App& command, std::string& view, std::string& look, double& exposure, bool fromScene = true);
+/// The warnings for those options given (non-empty, not NaN) with \p ext output: none but for .exr,
+/// which they do not change.
+std::vector<std::string> viewOptionWarnings(const std::string& ext, const std::string& view, const std::string& look, double exposure);
 /// Adds `keyray help [TOPIC]` and `keyray help --man`; add it last, after the commands it describes.
 Command addHelp(CLI::App& app);
 

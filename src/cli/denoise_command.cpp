@@ -158,11 +158,7 @@ int runDenoise(const DenoiseOptions& o, std::ostream& out, std::ostream& err) {
     const std::string ext = lowerExtension(pattern);
     if (ext != ".png" && ext != ".exr") throw Error(ErrorKind::Usage, pattern + ": unknown image format '" + ext + "' (use .png or .exr)");
     const ViewSettings view = viewSettings(scene::RenderSettings{}, o.view, o.look, o.exposure);
-    if (ext == ".exr")
-        for (const auto& [option, given] : {std::pair<std::string, bool>{"--view " + o.view, !o.view.empty()},
-                                            {"--look " + o.look, !o.look.empty()},
-                                            {"--exposure " + formatNumber(o.exposure), !std::isnan(o.exposure)}})
-            if (given) err << "keyray: warning: " << option << " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)\n";
+    for (const std::string& warning : viewOptionWarnings(ext, o.view, o.look, o.exposure)) err << "keyray: warning: " << warning << "\n";
     if (o.stats) out << "frame,frames_used,denoise_ms\n";
     // The frames in the window, read once each as the window slides
     std::map<int, StoredFrame> cache;

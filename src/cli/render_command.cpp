@@ -246,11 +246,7 @@ std::vector<std::string> optionWarnings(const scene::SceneDesc& scene, const Ren
     if (camera.blades > 0 && !camera.aperture && (!camera.lensRadius || zero(*camera.lensRadius)))
         warnings.push_back("camera.blades: " + std::to_string(camera.blades) +
                            " blades, but the camera has no lens (no aperture or lens_radius above 0): everything is sharp, the blades change nothing");
-    if (ext == ".exr")
-        for (const auto& [option, given] : {std::pair<std::string, bool>{"--view " + o.view, !o.view.empty()},
-                                            {"--look " + o.look, !o.look.empty()},
-                                            {"--exposure " + formatNumber(o.exposure), !std::isnan(o.exposure)}})
-            if (given) warnings.push_back(option + " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
+    for (const std::string& warning : viewOptionWarnings(ext, o.view, o.look, o.exposure)) warnings.push_back(warning);
     if (ext == ".exr" && o.view.empty() && scene.render.view != ViewTransform::Standard)
         warnings.push_back("render.view " + viewTransformName(scene.render.view) +
                            " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
@@ -394,6 +390,16 @@ void addViewOptions(CLI::App& command, std::string& view, std::string& look, dou
         ->check(CLI::IsMember(looks));
     command.add_option("--exposure", exposure, "Exposure of 8-bit output in stops (default: " + (fromScene ? of + "exposure" : std::string("0")) + ")")
         ->check(CLI::Range(-64.0, 64.0));
+}
+
+std::vector<std::string> viewOptionWarnings(const std::string& ext, const std::string& view, const std::string& look, double exposure) {
+    std::vector<std::string> warnings;
+    if (ext == ".exr")
+        for (const auto& [option, given] : {std::pair<std::string, bool>{"--view " + view, !view.empty()},
+                                            {"--look " + look, !look.empty()},
+                                            {"--exposure " + formatNumber(exposure), !std::isnan(exposure)}})
+            if (given) warnings.push_back(option + " does not apply to .exr output (EXR frames stay linear; it sets how PNG frames look)");
+    return warnings;
 }
 
 int renderFrames(const scene::SceneDesc& scene, const RenderOptions& options, std::ostream& out, std::ostream& err) {
